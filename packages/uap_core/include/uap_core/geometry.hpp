@@ -1,0 +1,65 @@
+// Plain geometric value types shared by every package: states, trajectories, boxes, polygons.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace uap::core {
+
+using Vec2 = Eigen::Vector2d;
+using Mat2 = Eigen::Matrix2d;
+
+/// A simple polygon as its vertices, counter-clockwise, not closed (first != last).
+using Polygon2 = std::vector<Vec2>;
+
+/// Kinematic state of a vehicle's reference point (its centre) at time t_s.
+struct State {
+  double t_s = 0.0;        ///< time since scenario start [s]
+  double x = 0.0;          ///< [m]
+  double y = 0.0;          ///< [m]
+  double yaw = 0.0;        ///< heading [rad]
+  double v = 0.0;          ///< speed along the heading [m/s]
+  double a = 0.0;          ///< longitudinal acceleration [m/s^2]
+  double curvature = 0.0;  ///< path curvature [1/m]
+};
+
+/// Time-stamped states at a fixed step (default 0.1 s); states[0] is the current state.
+struct Trajectory {
+  double dt_s = 0.1;
+  std::vector<State> states;
+
+  [[nodiscard]] bool empty() const { return states.empty(); }
+  [[nodiscard]] std::size_t size() const { return states.size(); }
+  [[nodiscard]] double duration_s() const {
+    return states.size() < 2 ? 0.0 : static_cast<double>(states.size() - 1) * dt_s;
+  }
+};
+
+/// A rectangle of length x width centred at `center`, its length along `yaw`.
+struct OrientedBox {
+  Vec2 center = Vec2::Zero();
+  double yaw = 0.0;
+  double length = 0.0;
+  double width = 0.0;
+
+  /// Corners counter-clockwise: rear-right, front-right, front-left, rear-left.
+  [[nodiscard]] std::array<Vec2, 4> corners() const;
+  /// The box as a counter-clockwise polygon.
+  [[nodiscard]] Polygon2 polygon() const;
+  /// Unit vector along the heading.
+  [[nodiscard]] Vec2 heading() const;
+};
+
+/// Footprint of a vehicle of the given size whose centre is at `s`.
+[[nodiscard]] OrientedBox footprint(const State& s, double length_m, double width_m);
+
+/// Wraps an angle to (-pi, pi].
+[[nodiscard]] double wrap_angle(double a);
+
+/// Signed area of a polygon (positive when counter-clockwise).
+[[nodiscard]] double signed_area(const Polygon2& p);
+
+}  // namespace uap::core

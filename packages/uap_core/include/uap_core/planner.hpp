@@ -1,0 +1,89 @@
+// TrajectoryPlanner: plan(PlanningContext) -> PlanResult. The sampling planner and the refined
+// planner implement it; a config key picks which.
+#pragma once
+
+#include "uap_core/geometry.hpp"
+#include "uap_core/prediction.hpp"
+#include "uap_core/risk_model.hpp"
+#include "uap_core/vehicle.hpp"
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace uap::core {
+
+class ReferencePath;
+class DrivableArea;
+
+struct Interval {
+  double lo = 0.0;
+  double hi = 0.0;
+  [[nodiscard]] bool contains(double x) const { return x >= lo && x <= hi; }
+};
+
+/// What the planner needs to know of the goal: where along the reference path and when.
+struct PlanningGoal {
+  double s_goal_m = 0.0;             ///< arc length of the goal region's entry on the reference path
+  Interval time_s;                   ///< time window in which the goal must be reached
+  std::optional<Interval> velocity;  ///< goal velocity interval, when given
+};
+
+struct PlanningContext {
+  State ego;
+  VehicleParameters vehicle;
+  const ReferencePath* reference = nullptr;  ///< the route's centre line (required)
+  const DrivableArea* drivable = nullptr;    ///< for the road-boundary check (required)
+  const PredictionSet* predictions = nullptr;
+  const RiskModel* risk = nullptr;
+  PlanningGoal goal;
+};
+
+enum class PlanStatus { ok, fallback, emergency, failed };
+[[nodiscard]] std::string_view to_string(PlanStatus s);
+
+/// Check tiers of a candidate, best first.
+enum class CandidateTier { valid, collision_check_failed, off_road, infeasible };
+[[nodiscard]] std::string_view to_string(CandidateTier t);
+
+struct CostTerms {
+  double risk = 0.0;
+  double boundary = 0.0;
+  double target = 0.0;
+  double global_path = 0.0;
+  double total = 0.0;
+};
+
+struct Candidate {
+  Trajectory trajectory;
+  CandidateTier tier = CandidateTier::valid;
+  bool emergency = false;
+  CostTerms cost;
+};
+
+struct PlanTimings {
+  double total_ms = 0.0;
+  double candidates_ms = 0.0;
+  double checks_ms = 0.0;
+  double risk_ms = 0.0;
+  double refine_ms = 0.0;
+};
+
+struct PlanResult {
+  Trajectory trajectory;
+  PlanStatus status = PlanStatus::ok;
+  std::string reason;  ///< why the status is not ok (e.g. "nlp_failed", "no_valid_candidate")
+  std::vector<Candidate> candidates;
+  PlanTimings timings;
+};
+
+class TrajectoryPlanner {
+ public:
+  virtual ~TrajectoryPlanner() = default;
+  [[nodiscard]] virtual std::string_view name() const = 0;
+  /// Always returns a trajectory (an emergency one when nothing passes).
+  [[nodiscard]] virtual PlanResult plan(const PlanningContext& context) = 0;
+};
+
+}  // namespace uap::core

@@ -1,0 +1,103 @@
+// Plain geometry (boxes, angles, areas) and the CommonRoad vehicle parameter sets.
+#include "uap_core/geometry.hpp"
+#include "uap_core/vehicle.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace uap::core {
+
+std::array<Vec2, 4> OrientedBox::corners() const {
+  const Vec2 f = heading() * (0.5 * length);
+  const Vec2 l = Vec2(-std::sin(yaw), std::cos(yaw)) * (0.5 * width);
+  return {center - f - l, center + f - l, center + f + l, center - f + l};
+}
+
+Polygon2 OrientedBox::polygon() const {
+  const auto c = corners();
+  return Polygon2(c.begin(), c.end());
+}
+
+Vec2 OrientedBox::heading() const { return {std::cos(yaw), std::sin(yaw)}; }
+
+OrientedBox footprint(const State& s, double length_m, double width_m) {
+  return OrientedBox{Vec2(s.x, s.y), s.yaw, length_m, width_m};
+}
+
+double wrap_angle(double a) {
+  constexpr double kPi = std::numbers::pi;
+  if (a > -kPi && a <= kPi) return a;
+  a = std::fmod(a + kPi, 2.0 * kPi);  // in (-2pi, 2pi)
+  if (a <= 0.0) a += 2.0 * kPi;       // in (0, 2pi]
+  return a - kPi;
+}
+
+double signed_area(const Polygon2& p) {
+  const std::size_t n = p.size();
+  if (n < 3) return 0.0;
+  double a = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& u = p[i];
+    const Vec2& w = p[(i + 1) % n];
+    a += u.x() * w.y() - w.x() * u.y();
+  }
+  return 0.5 * a;
+}
+
+double VehicleParameters::max_curvature() const { return std::tan(max_steer_rad) / wheelbase_m(); }
+
+double VehicleParameters::max_acceleration(double v_mps) const {
+  // CommonRoad vehicle models: the engine's power limits acceleration above the switching speed.
+  if (v_mps > v_switch_mps) return a_max_mps2 * v_switch_mps / v_mps;
+  return a_max_mps2;
+}
+
+VehicleParameters commonroad_vehicle(int type_id) {
+  VehicleParameters p;
+  p.a_max_mps2 = 11.5;
+  p.max_steer_rate_radps = 0.4;
+  switch (type_id) {
+    case 1:
+      p.name = "ford_escort";
+      p.length_m = 4.298;
+      p.width_m = 1.674;
+      p.mass_kg = 1225.9;
+      p.front_axle_m = 0.884;
+      p.rear_axle_m = 1.509;
+      p.max_steer_rad = 0.910;
+      p.v_min_mps = -13.9;
+      p.v_max_mps = 45.8;
+      p.v_switch_mps = 4.755;
+      return p;
+    case 2:
+      p.name = "bmw_320i";
+      p.length_m = 4.508;
+      p.width_m = 1.610;
+      p.mass_kg = 1093.3;
+      p.front_axle_m = 1.156;
+      p.rear_axle_m = 1.423;
+      p.max_steer_rad = 1.066;
+      p.v_min_mps = -13.6;
+      p.v_max_mps = 50.8;
+      p.v_switch_mps = 7.319;
+      return p;
+    case 3:
+      p.name = "vw_vanagon";
+      p.length_m = 4.569;
+      p.width_m = 1.844;
+      p.mass_kg = 1478.9;
+      p.front_axle_m = 1.151;
+      p.rear_axle_m = 1.321;
+      p.max_steer_rad = 1.023;
+      p.v_min_mps = -11.2;
+      p.v_max_mps = 41.7;
+      p.v_switch_mps = 7.824;
+      return p;
+    default:
+      throw std::invalid_argument("commonroad_vehicle: unknown CommonRoad vehicle type " +
+                                  std::to_string(type_id) + " (expected 1, 2 or 3)");
+  }
+}
+
+}  // namespace uap::core

@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>uap_tools</name>
+  <version>0.1.0</version>
+  <description>The `uap` command line: scenario info and rendering (and, as later packages land, simulation, evaluation, training and experiments).</description>
+  <maintainer email="dev@uap.invalid">UAP developers</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>cmake</buildtool_depend>
+  <depend>uap_core</depend>
+  <depend>uap_scenario</depend>
+  <depend>cli11</depend>
+  <depend>nlohmann-json</depend>
+  <depend>cairomm</depend>
+  <test_depend>gtest</test_depend>
+  <export>
+    <build_type>cmake</build_type>
+  </export>
+</package>
