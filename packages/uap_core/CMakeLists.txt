@@ -28,6 +28,10 @@ target_include_directories(uap_core PUBLIC
   $<INSTALL_INTERFACE:include>)
 # CGAL and FCL stay private: no public header includes them (compile cost, see TOOLCHAIN).
 target_link_libraries(uap_core PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL fcl)
+# CGAL's -frounding-math (needed by its interval filters) costs ~20% on the Frenet hot path;
+# only occupancy.cpp uses CGAL, so the other sources opt out.
+set_source_files_properties(src/geometry.cpp src/collision.cpp src/reference_path.cpp src/contracts.cpp
+  PROPERTIES COMPILE_OPTIONS -fno-rounding-math)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

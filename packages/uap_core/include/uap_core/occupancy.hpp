@@ -9,8 +9,12 @@
 
 namespace uap::core {
 
-/// The polygon of a lanelet: left bound forward, right bound backward, counter-clockwise.
-/// Throws std::invalid_argument when a bound has fewer than 2 points.
+/// The polygon of a lanelet: left bound forward, right bound backward, reversed when that is
+/// clockwise (the usual case, as the area lies right of the left bound) so the result is
+/// counter-clockwise. The bound with fewer points gets points inserted on its longest segments so
+/// both halves have the same count: vertex i of one half faces vertex i of the other, which lets
+/// DrivableArea decompose a self-intersecting lanelet into quads. Duplicate points are kept.
+/// Throws std::invalid_argument when a bound has fewer than 2 points or a point is not finite.
 [[nodiscard]] Polygon2 lanelet_polygon(const std::vector<Vec2>& left_bound,
                                        const std::vector<Vec2>& right_bound);
 
