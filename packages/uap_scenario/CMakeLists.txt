@@ -19,6 +19,7 @@ add_library(uap_scenario
   src/writer.cpp
   src/routing.cpp
   src/goal.cpp
+  src/planar.cpp
 )
 add_library(uap_scenario::uap_scenario ALIAS uap_scenario)
 target_compile_options(uap_scenario PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
@@ -30,6 +31,7 @@ target_link_libraries(uap_scenario PUBLIC uap_core::uap_core PRIVATE pugixml::pu
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY config/ DESTINATION share/uap_scenario/config)
 install(TARGETS uap_scenario EXPORT uap_scenarioTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -59,6 +61,8 @@ if(BUILD_TESTING)
       UAP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60)
   endforeach()
+  # the writer test checks the output's structure with an XML parser
+  target_link_libraries(test_writer PRIVATE pugixml::pugixml)
 endif()
 
 find_package(benchmark QUIET)

@@ -18,6 +18,7 @@ pkg_check_modules(CAIROMM REQUIRED IMPORTED_TARGET cairomm-1.16)
 
 # The commands as a library, so tests call them in-process as well as through the binary.
 add_library(uap_cli STATIC
+  src/cmd_scenario.cpp
   src/info.cpp
   src/render.cpp
   src/samples.cpp
@@ -26,7 +27,7 @@ add_library(uap_cli STATIC
 target_include_directories(uap_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(uap_cli PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 target_link_libraries(uap_cli PUBLIC uap_scenario::uap_scenario uap_core::uap_core
-  nlohmann_json::nlohmann_json PRIVATE PkgConfig::CAIROMM)
+  nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE PkgConfig::CAIROMM)
 
 add_executable(uap src/main.cpp)
 target_compile_options(uap PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

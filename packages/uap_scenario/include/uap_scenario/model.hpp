@@ -5,6 +5,7 @@
 #include "uap_core/geometry.hpp"
 #include "uap_core/obstacle_type.hpp"
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -123,7 +124,7 @@ struct GoalState {
 struct PlanningProblem {
   int id = -1;
   ObstacleState initial_state;
-  std::vector<GoalState> goals;  ///< alternatives: reaching any one is enough
+  std::vector<GoalState> goals;  ///< alternatives: reaching any one is enough (may be empty in real files)
 };
 
 struct Scenario {
@@ -138,6 +139,10 @@ struct Scenario {
   std::map<int, Lanelet> lanelets;
   std::vector<Obstacle> obstacles;
   std::vector<PlanningProblem> planning_problems;
+  /// Lanelets whose id in the file does not fit an int (seen in a converted map): the model gives
+  /// them negative ids (-1, -2, ... in ascending order of the file id) and the writer puts the
+  /// file id back. Model id -> file id.
+  std::map<int, std::int64_t> lanelet_file_ids;
 
   [[nodiscard]] const Lanelet& lanelet(int id) const;  ///< throws std::out_of_range naming the id
   [[nodiscard]] std::size_t count(ObstacleRole role) const;

@@ -17,6 +17,17 @@ struct Route {
   double length_m = 0.0;
 };
 
+/// Routing parameters (defaults documented in config/routing.yaml and the README).
+struct RoutingOptions {
+  double lane_change_penalty_m = 30.0;  ///< cost of one lane change, as extra route length [m]
+  double start_snap_radius_m = 2.0;     ///< start off every lanelet: nearest lanelet within this [m]
+  double max_chain_length_m = 5000.0;   ///< time-only goals: stop extending a successor chain here [m]
+  int max_chain_expansions = 20000;     ///< time-only goals: search budget of the longest-chain DFS
+  /// Lanelets that share a bound (both end points within this distance) but declare no adjacency
+  /// on that side are taken as same-direction neighbours (maps that omit adjacency); 0 turns it off [m]
+  double shared_bound_tolerance_m = 0.05;
+};
+
 /// Lanelets whose polygon contains the point (ascending ids).
 [[nodiscard]] std::vector<int> lanelets_at(const Scenario& scenario, const Vec2& point);
 
@@ -25,6 +36,12 @@ struct Route {
 /// along successors as far as the road goes (longest successor chain). std::nullopt when no
 /// route exists.
 [[nodiscard]] std::optional<Route> find_route(const Scenario& scenario, const PlanningProblem& problem);
+[[nodiscard]] std::optional<Route> find_route(const Scenario& scenario, const PlanningProblem& problem,
+                                              const RoutingOptions& options);
+
+/// The lanelets a goal state's position designates: its lanelet references, and for shapes the
+/// lanelets containing the shape's centre (or, where none does, overlapping the shape).
+[[nodiscard]] std::vector<int> goal_lanelets(const Scenario& scenario, const GoalState& goal);
 
 /// The route's reference path (resampled, smoothed).
 [[nodiscard]] core::ReferencePath reference_path(const Route& route);

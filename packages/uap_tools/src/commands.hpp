@@ -1,0 +1,24 @@
+// Each command group registers its sub-commands on the `uap` app; main() runs the one parsed.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <vector>
+
+namespace uap::tools {
+
+/// Exit status of the `uap` command (DESIGN §11).
+enum ExitStatus : int { kOk = 0, kFailed = 1, kBadInput = 2 };
+
+/// A registered sub-command: the CLI11 node and what to run when it was parsed.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+/// `info`, `render` (scenario commands).
+void add_scenario_commands(CLI::App& app, std::vector<Command>& out);
+
+
+}  // namespace uap::tools
