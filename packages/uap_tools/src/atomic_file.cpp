@@ -14,7 +14,10 @@ void write_atomically(const std::filesystem::path& target,
   if (!fs::is_directory(dir)) {
     throw std::runtime_error(target.string() + ": output folder '" + dir.string() + "' does not exist");
   }
-  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+  std::string name = target.filename().string();
+  name.insert(0, 1, '.');
+  name += ".tmp" + std::to_string(::getpid());
+  const fs::path tmp = dir / name;
   try {
     write(tmp);
     fs::rename(tmp, target);

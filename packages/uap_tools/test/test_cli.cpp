@@ -14,14 +14,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct Outcome {
   int status = -1;
   std::string out;  // stdout and stderr together
 };
 
-Run run(const std::string& args) {
+Outcome run(const std::string& args) {
   const std::string cmd = std::string(UAP_BINARY) + " " + args + " 2>&1";
-  Run r;
+  Outcome r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf{};
@@ -32,9 +32,9 @@ Run run(const std::string& args) {
   return r;
 }
 
-Run run_stdout(const std::string& args) {
+Outcome run_stdout(const std::string& args) {
   const std::string cmd = std::string(UAP_BINARY) + " " + args + " 2>/dev/null";
-  Run r;
+  Outcome r;
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
   std::size_t n = 0;
@@ -65,7 +65,7 @@ TEST(Cli, HelpAndUsage) {
 }
 
 TEST(Cli, InfoTableNamesEveryShippedSample) {
-  const Run r = run("info " + sample("*.xml"));
+  const Outcome r = run("info " + sample("*.xml"));
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("ZAM_UAPSample-1_1_T-1"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ZAM_UAPSample-3_1_T-1"), std::string::npos) << r.out;
@@ -73,7 +73,7 @@ TEST(Cli, InfoTableNamesEveryShippedSample) {
 }
 
 TEST(Cli, InfoJsonHasTheDocumentedKeys) {
-  const Run r = run_stdout("info --json " + sample(kHighway));
+  const Outcome r = run_stdout("info --json " + sample(kHighway));
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_TRUE(j.is_array());
@@ -102,14 +102,14 @@ TEST(Cli, BadInputExitsWithStatusTwoAndNamesTheFile) {
     f << "<?xml version=\"1.0\"?>\n<commonRoad commonRoadVersion=\"2020a\" benchmarkID=\"X\" timeStepSize=\"0.1\">\n"
          "  <lanelet id=\"1\">\n    <leftBound>\n";
   }
-  const Run r = run("info " + bad.string());
+  const Outcome r = run("info " + bad.string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find("truncated.xml"), std::string::npos) << r.out;
-  const Run missing = run("info " + (d / "does_not_exist.xml").string());
+  const Outcome missing = run("info " + (d / "does_not_exist.xml").string());
   EXPECT_EQ(missing.status, 2);
   EXPECT_NE(missing.out.find("does_not_exist.xml"), std::string::npos) << missing.out;
   // A bad file among good ones: the good ones are still reported, the status says something failed.
-  const Run mixed = run("info " + sample(kHighway) + " " + bad.string());
+  const Outcome mixed = run("info " + sample(kHighway) + " " + bad.string());
   EXPECT_EQ(mixed.status, 2);
   EXPECT_NE(mixed.out.find("ZAM_UAPSample-1_1_T-1"), std::string::npos);
   fs::remove_all(d);
@@ -140,7 +140,7 @@ TEST(Cli, RenderWritesPngAndSvg) {
 
 TEST(Cli, RenderRejectsBadOutputAndLeavesNothingBehind) {
   const fs::path d = temp_dir();
-  const Run bmp = run("render " + sample(kHighway) + " --out " + (d / "x.bmp").string());
+  const Outcome bmp = run("render " + sample(kHighway) + " --out " + (d / "x.bmp").string());
   EXPECT_EQ(bmp.status, 2);
   EXPECT_NE(bmp.out.find(".bmp"), std::string::npos) << bmp.out;
   EXPECT_EQ(run("render " + sample(kHighway) + " --out " + (d / "x.png").string() + " --step -3").status, 2);
@@ -153,7 +153,7 @@ TEST(Cli, InfoJsonOnEverySharedScenario) {
   if (!fs::is_directory(UAP_SHARED_SCENARIOS)) GTEST_SKIP() << "no shared scenarios at " << UAP_SHARED_SCENARIOS;
   std::size_t n = 0;
   for (const auto& e : fs::directory_iterator(UAP_SHARED_SCENARIOS)) n += e.path().extension() == ".xml";
-  const Run r = run_stdout("info --json " + std::string(UAP_SHARED_SCENARIOS) + "/*.xml");
+  const Outcome r = run_stdout("info --json " + std::string(UAP_SHARED_SCENARIOS) + "/*.xml");
   ASSERT_EQ(r.status, 0);
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j.size(), n);
