@@ -139,10 +139,12 @@ void ObstaclePrediction::validate() const {
           throw std::invalid_argument("ObstaclePrediction: " + where(obstacle_id_, m, k, t) +
                                       " has a non-symmetric covariance");
         }
+        // Strictly positive definite: the collision probability whitens with Sigma^-1/2. Deterministic
+        // predictors fill default_deterministic_covariance(), never a zero matrix.
         const double det = g.cov(0, 0) * g.cov(1, 1) - g.cov(0, 1) * g.cov(1, 0);
-        if (g.cov(0, 0) < -kCovTol * scale || g.cov(1, 1) < -kCovTol * scale || det < -kCovTol * scale * scale) {
+        if (g.cov(0, 0) <= 0.0 || g.cov(1, 1) <= 0.0 || det <= kCovTol * scale * scale) {
           throw std::invalid_argument("ObstaclePrediction: " + where(obstacle_id_, m, k, t) +
-                                      " has a covariance that is not positive semi-definite");
+                                      " has a covariance that is not positive definite");
         }
       }
     }

@@ -106,7 +106,9 @@ TEST(Prediction, ValidateRejectsNonFiniteAndBadCovariance) {
   EXPECT_THROW(p.validate(), std::invalid_argument);
   p.at(0, 0, 2).cov << -0.1, 0.0, 0.0, 1.0;
   EXPECT_THROW(p.validate(), std::invalid_argument);
-  p.at(0, 0, 2).cov << 1.0, 1.0, 1.0, 1.0;  // singular PSD is fine
+  p.at(0, 0, 2).cov << 1.0, 1.0, 1.0, 1.0;  // singular: the risk models whiten with Sigma^-1/2
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p.at(0, 0, 2).cov << 1.0, 0.999, 0.999, 1.0;  // rho = 0.999 is still positive definite
   EXPECT_NO_THROW(p.validate());
 }
 

@@ -43,9 +43,13 @@ class ObstaclePrediction {
   /// mean moves less than 1 cm), for footprint placement.
   [[nodiscard]] double heading(int m, int k, int t) const;
   void set_initial_heading(double yaw) { initial_heading_ = yaw; }
+  [[nodiscard]] double initial_heading() const { return initial_heading_; }
+  /// Observed speed at prediction time [m/s] (harm uses it before the means move).
+  void set_initial_speed(double v_mps) { initial_speed_ = v_mps; }
+  [[nodiscard]] double initial_speed() const { return initial_speed_; }
 
   /// Throws std::invalid_argument when a weight row does not sum to 1, a number is not finite or
-  /// a covariance is not symmetric positive semi-definite.
+  /// a covariance is not symmetric positive definite.
   void validate() const;
 
  private:
@@ -62,6 +66,7 @@ class ObstaclePrediction {
   std::vector<double> w_;
   std::vector<Gaussian2> g_;
   double initial_heading_ = 0.0;  // used while the mean does not move
+  double initial_speed_ = 0.0;
 };
 
 struct PredictionSet {

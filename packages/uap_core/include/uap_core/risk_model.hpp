@@ -31,10 +31,17 @@ struct PreliminaryCheckResult {
   int obstacle_id = -1;         ///< the obstacle that failed the check, -1 when passed
 };
 
+/// Use per planning cycle: prepare() once with the cycle's predictions, then total() for every
+/// candidate (the hot path: allocation-free, per-Gaussian work reused), and evaluate() /
+/// preliminary_check() where the breakdown or the check is needed.
 class RiskModel {
  public:
   virtual ~RiskModel() = default;
   [[nodiscard]] virtual std::string_view name() const = 0;
+  /// Binds this cycle's predictions and the ego vehicle; precomputes what every candidate reuses.
+  virtual void prepare(const PredictionSet& predictions, const VehicleParameters& ego) = 0;
+  /// C_r of one candidate against the prepared predictions (throws std::logic_error when not prepared).
+  [[nodiscard]] virtual double total(const Trajectory& trajectory) const = 0;
   /// Risk C_r of the ego trajectory (ego footprint from `ego`) against the predictions.
   [[nodiscard]] virtual RiskResult evaluate(const Trajectory& trajectory, const VehicleParameters& ego,
                                             const PredictionSet& predictions) const = 0;
