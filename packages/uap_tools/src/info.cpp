@@ -90,7 +90,7 @@ void print_table(std::ostream& out, const std::vector<ScenarioSummary>& rows) {
   std::size_t id_w = 2;
   for (const auto& r : rows) id_w = std::max(id_w, r.id.size());
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%-*s  %-7s %5s %8s %5s %6s %3s  %-28s %-6s %9s\n", static_cast<int>(id_w), "id",
+  std::snprintf(buf, sizeof buf, "%-*s  %-7s %5s %8s %5s %6s %3s  %-34s %-6s %9s\n", static_cast<int>(id_w), "id",
                 "version", "dt", "lanelets", "dyn", "static", "pp", "goal kinds", "route", "length_m");
   out << buf;
   for (const auto& r : rows) {
@@ -106,7 +106,7 @@ void print_table(std::ostream& out, const std::vector<ScenarioSummary>& rows) {
       const auto n = std::count_if(r.routes.begin(), r.routes.end(), [](const ProblemRoute& p) { return p.found; });
       route = std::to_string(n) + "/" + std::to_string(r.planning_problems);
     }
-    std::snprintf(buf, sizeof buf, "%-*s  %-7s %5.2f %8zu %5zu %6zu %3zu  %-28s %-6s %9s\n", static_cast<int>(id_w),
+    std::snprintf(buf, sizeof buf, "%-*s  %-7s %5.2f %8zu %5zu %6zu %3zu  %-34s %-6s %9s\n", static_cast<int>(id_w),
                   r.id.c_str(), r.version.c_str(), r.dt, r.lanelets, r.dynamic_obstacles, r.static_obstacles,
                   r.planning_problems, join(r.goal_kinds, ",").c_str(), route.c_str(), len_s);
     out << buf;
