@@ -8,6 +8,7 @@
   <buildtool_depend>cmake</buildtool_depend>
   <depend>uap_core</depend>
   <depend>uap_scenario</depend>
+  <depend>uap_sim</depend>
   <depend>cli11</depend>
   <depend>nlohmann-json</depend>
   <depend>cairomm</depend>

@@ -2,6 +2,8 @@
 // read -> write -> read gives back the same doubles. Files are written atomically.
 #include "uap_scenario/io.hpp"
 
+#include "uap_core/atomic_file.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -326,10 +328,6 @@ class Writer {
   std::map<double, std::int64_t> speed_signs_;
 };
 
-[[noreturn]] void io_fail(const std::filesystem::path& file, const std::string& what) {
-  throw ScenarioError(file.string() + ": " + what + ": " + std::strerror(errno));
-}
-
 }  // namespace
 
 std::string write_scenario_string(const Scenario& scenario) { return Writer(scenario).write(); }
@@ -337,41 +335,10 @@ std::string write_scenario_string(const Scenario& scenario) { return Writer(scen
 void write_scenario(const Scenario& scenario, const std::filesystem::path& file) {
   // Serialise first: a model that cannot be written leaves no file at all.
   const std::string xml = write_scenario_string(scenario);
-  const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
-  std::string tmp = dir.string();
-  tmp += "/.";
-  tmp += file.filename().string();
-  tmp += ".tmp-XXXXXX";
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) io_fail(file, "cannot create a temporary file in " + dir.string());
-  const auto cleanup = [&](const std::string& what) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    errno = err;
-    io_fail(file, what);
-  };
-  std::size_t done = 0;
-  while (done < xml.size()) {
-    const ssize_t n = ::write(fd, xml.data() + done, xml.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      cleanup("cannot write");
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) cleanup("cannot flush");
-  // mkstemp creates 0600; scenario files are ordinary data.
-  if (::fchmod(fd, 0644) != 0) cleanup("cannot set permissions");
-  if (::close(fd) != 0) {
-    ::unlink(tmp.c_str());
-    io_fail(file, "cannot close");
-  }
-  if (std::rename(tmp.c_str(), file.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    errno = err;
-    io_fail(file, "cannot rename the temporary file into place");
+  try {
+    core::write_file_atomically(file, xml);
+  } catch (const std::runtime_error& e) {
+    throw ScenarioError(e.what());
   }
 }
 

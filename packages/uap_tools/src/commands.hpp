@@ -20,5 +20,7 @@ struct Command {
 /// `info`, `render` (scenario commands).
 void add_scenario_commands(CLI::App& app, std::vector<Command>& out);
 
+/// `generate`, `run`, `evaluate`, `merge-results` (simulation commands, uap_sim).
+void add_sim_commands(CLI::App& app, std::vector<Command>& out);
 
 }  // namespace uap::tools

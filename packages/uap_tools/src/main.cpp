@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<Command> commands;
   add_scenario_commands(app, commands);
+  add_sim_commands(app, commands);
 
   try {
     app.parse(argc, argv);

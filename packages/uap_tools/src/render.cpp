@@ -1,7 +1,7 @@
 // Scenario rendering with cairomm: lanelets, obstacles at step k, ego start, goal region, route.
 #include "render.hpp"
 
-#include "atomic_file.hpp"
+#include "uap_core/atomic_file.hpp"
 #include "uap_core/occupancy.hpp"
 #include "uap_core/vehicle.hpp"
 #include "uap_scenario/routing.hpp"
@@ -249,7 +249,7 @@ void render_scenario(const scenario::Scenario& sc, const std::filesystem::path& 
   }
   const View view(xmin, ymin, xmax, ymax, o);
 
-  write_atomically(out, [&](const std::filesystem::path& tmp) {
+  core::write_file_atomically(out, [&](const std::filesystem::path& tmp) {
     if (ext == ".svg") {
       auto surface = Cairo::SvgSurface::create(tmp.string(), view.width(), view.height());
       auto cr = Cairo::Context::create(surface);

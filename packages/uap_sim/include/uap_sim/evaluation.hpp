@@ -1,0 +1,61 @@
+// The evaluation harness (`uap evaluate`): scenarios x methods x planner x perception, spread over
+// worker processes, deterministic shards, a progress bar with ETA.
+#pragma once
+
+#include "uap_scenario/model.hpp"
+#include "uap_sim/methods.hpp"
+#include "uap_sim/metrics.hpp"
+#include "uap_sim/perception.hpp"
+#include "uap_sim/simulator.hpp"
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace uap::sim {
+
+/// A folder (every `*.xml` that is not a `*.solution.xml`, sorted by name) or a list file (one
+/// path per line, relative to the list's folder; `#` comments). Throws std::runtime_error.
+[[nodiscard]] std::vector<std::filesystem::path> list_scenarios(const std::filesystem::path& dir_or_list);
+
+/// The i-th (1-based) of n disjoint parts: every n-th scenario starting at i-1. Throws
+/// std::invalid_argument unless 1 <= i <= n.
+[[nodiscard]] std::vector<std::filesystem::path> shard(const std::vector<std::filesystem::path>& all, int i, int n);
+
+/// Parses "i/n". Throws std::invalid_argument.
+void parse_shard(const std::string& text, int& i, int& n);
+
+struct EvaluationRequest {
+  std::vector<std::filesystem::path> scenarios;
+  std::vector<std::string> methods;
+  std::string planner;               ///< "" = each method's own
+  std::string perception = "ideal";
+  int jobs = 1;                      ///< worker processes
+  std::filesystem::path methods_file;  ///< "" = MethodRegistry::default_file()
+  bool progress = true;              ///< progress bar with ETA on `progress_out`
+};
+
+struct EvaluationOutput {
+  std::vector<ScenarioResult> results;  ///< canonical order (sort_results)
+  std::vector<StepTime> steps;
+};
+
+/// Runs one scenario file with one method. Failures to load or instantiate become outcome "error".
+[[nodiscard]] ScenarioResult evaluate_one(const std::filesystem::path& file, const MethodSpec& method,
+                                          const std::string& planner, const PerceptionConfig& perception,
+                                          std::vector<StepTime>* steps = nullptr,
+                                          SimulationResult* full = nullptr, const StepObserver& observer = {});
+
+/// Runs everything; with jobs > 1 forks that many worker processes. Throws std::runtime_error on
+/// bad input (unknown method or preset, unreadable methods file).
+[[nodiscard]] EvaluationOutput evaluate(const EvaluationRequest& request, std::ostream& progress_out);
+
+/// Noise seed of a scenario: the preset's seed mixed with a hash of the benchmark id, so the same
+/// scenario sees the same noise whatever shard or worker runs it.
+[[nodiscard]] std::uint64_t scenario_seed(std::uint64_t base, const std::string& benchmark_id);
+
+/// A one-line progress bar: "[#####.....] 12/40  30%  elapsed 4s  ETA 9s".
+[[nodiscard]] std::string progress_line(int done, int total, double elapsed_s, int width = 30);
+
+}  // namespace uap::sim

@@ -1,0 +1,120 @@
+// The closed loop (DESIGN §4, §7): obstacles replay their recorded trajectories (non-reactive); at
+// every step the ego perceives, the predictor (if any) predicts, the planner plans and the ego moves
+// to the plan's next state. Each step is checked for collision, leaving the road and the goal.
+#pragma once
+
+#include "uap_core/occupancy.hpp"
+#include "uap_core/planner.hpp"
+#include "uap_core/prediction.hpp"
+#include "uap_core/reference_path.hpp"
+#include "uap_core/risk_model.hpp"
+#include "uap_core/vehicle.hpp"
+#include "uap_scenario/model.hpp"
+#include "uap_sim/perception.hpp"
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace uap::sim {
+
+enum class Outcome { success, late, collision, off_road, timeout };
+[[nodiscard]] std::string_view to_string(Outcome o);
+/// Throws std::invalid_argument for an unknown name.
+[[nodiscard]] Outcome parse_outcome(std::string_view s);
+
+struct SimulationConfig {
+  core::VehicleParameters vehicle;  ///< the ego (default BMW 320i)
+  int extra_steps = 20;             ///< timeout this many steps after the goal's end step (2 s)
+  int horizon_steps = 30;           ///< prediction horizon handed to the predictor
+  bool stop_at_traffic_end = true;  ///< also time out at the end of the recorded traffic (never before the goal's end)
+};
+
+/// What happened at one executed step (the state the ego is in at `step`).
+struct StepRecord {
+  int step = 0;
+  core::State ego;
+  double plan_ms = 0.0;             ///< wall time of predict + plan at this step
+  core::PlanStatus status = core::PlanStatus::ok;
+  int observed = 0;                 ///< obstacles perceived at this step
+  int present = 0;                  ///< obstacles present (ground truth)
+  std::vector<int> observed_ids;
+  double risk_prediction = -1.0;    ///< risk of the chosen plan against the prediction; -1 = not computed
+  double risk_ground_truth = -1.0;  ///< risk against the true futures; -1 = not computed
+};
+
+struct SimulationResult {
+  Outcome outcome = Outcome::timeout;
+  int outcome_step = 0;          ///< step at which the outcome was decided
+  int collision_obstacle = -1;   ///< obstacle id hit (collision only)
+  int goal_index = -1;
+  int limit_step = 0;            ///< the timeout step
+  double mean_speed_mps = 0.0;   ///< mean ego speed over the executed steps
+  double time_to_goal_s = -1.0;  ///< success / late: time from the start to reaching the goal
+  int planned_steps = 0;
+  double plan_ms_mean = 0.0;
+  double plan_ms_max = 0.0;
+  std::vector<double> plan_ms;   ///< per planned step
+  std::vector<StepRecord> steps;
+  core::Trajectory driven;       ///< the ego's executed states
+};
+
+/// Called after every executed step (logging, rendering).
+using StepObserver = std::function<void(const StepRecord&, const std::vector<core::ObservedObstacle>&,
+                                        const core::PlanResult*)>;
+
+/// Builds the per-scenario fixtures (drivable area, route, reference path, obstacle boxes per step)
+/// once; `run` can then be called with any planner.
+class ClosedLoop {
+ public:
+  /// Throws std::invalid_argument when the problem id is not in the scenario.
+  ClosedLoop(const scenario::Scenario& scenario, int planning_problem_id, SimulationConfig config = {});
+  ~ClosedLoop();
+  ClosedLoop(const ClosedLoop&) = delete;
+  ClosedLoop& operator=(const ClosedLoop&) = delete;
+
+  /// One closed-loop run. `predictor` and `risk` may be null (then the planner gets an empty
+  /// PredictionSet and no risk model).
+  [[nodiscard]] SimulationResult run(core::TrajectoryPlanner& planner, core::Predictor* predictor,
+                                     const core::RiskModel* risk, const PerceptionConfig& perception,
+                                     const StepObserver& observer = {}) const;
+
+  /// Ground truth at a step: every obstacle with a state then (static ones always).
+  [[nodiscard]] const std::vector<WorldObstacle>& world_at(int step) const;
+  [[nodiscard]] const core::DrivableArea& drivable() const;
+  [[nodiscard]] const core::ReferencePath* reference() const;  ///< null when no route was found
+  [[nodiscard]] const scenario::PlanningProblem& problem() const { return *problem_; }
+  [[nodiscard]] const scenario::Scenario& scenario() const { return *scenario_; }
+  [[nodiscard]] int first_step() const { return first_step_; }
+  [[nodiscard]] int limit_step() const { return limit_step_; }
+
+  struct Check {
+    bool collision = false;
+    int obstacle_id = -1;
+    bool off_road = false;
+  };
+  /// Collision (exact footprint overlap at the same step) and road checks of an ego state.
+  [[nodiscard]] Check check(const core::State& ego, int step) const;
+
+ private:
+  struct Fixtures;
+  const scenario::Scenario* scenario_;
+  const scenario::PlanningProblem* problem_;
+  SimulationConfig config_;
+  int first_step_ = 0;
+  int limit_step_ = 0;
+  std::unique_ptr<Fixtures> fx_;
+};
+
+/// The planner-facing goal: goal centre projected on the reference path, time window in seconds.
+[[nodiscard]] core::PlanningGoal planning_goal(const scenario::Scenario& scenario,
+                                               const scenario::PlanningProblem& problem,
+                                               const core::ReferencePath* reference);
+
+/// Ego state of a planning problem's initial state (centre, t = step * dt).
+[[nodiscard]] core::State initial_ego_state(const scenario::Scenario& scenario, const scenario::PlanningProblem& p);
+
+}  // namespace uap::sim

@@ -1,0 +1,263 @@
+// Evaluation harness: scenario lists, shards, worker processes (fork), progress bar with ETA.
+#include "uap_sim/evaluation.hpp"
+
+#include "uap_scenario/io.hpp"
+#include "uap_sim/solution.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace uap::sim {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> list_scenarios(const fs::path& dir_or_list) {
+  std::error_code ec;
+  std::vector<fs::path> out;
+  if (fs::is_directory(dir_or_list, ec)) {
+    for (const auto& e : fs::directory_iterator(dir_or_list)) {
+      if (!e.is_regular_file() || e.path().extension() != ".xml" || is_solution_file(e.path())) continue;
+      out.push_back(e.path());
+    }
+    std::sort(out.begin(), out.end());
+    if (out.empty()) throw std::runtime_error(dir_or_list.string() + ": no scenario (*.xml) in the folder");
+    return out;
+  }
+  std::ifstream in(dir_or_list);
+  if (!in) throw std::runtime_error(dir_or_list.string() + ": neither a folder nor a readable list file");
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    line.erase(0, line.find_first_not_of(" \t\r"));
+    line.erase(line.find_last_not_of(" \t\r") + 1);
+    if (line.empty()) continue;
+    fs::path p(line);
+    if (p.is_relative()) p = dir_or_list.parent_path() / p;
+    if (!fs::exists(p, ec)) {
+      throw std::runtime_error(dir_or_list.string() + ": line " + std::to_string(line_no) + ": " + p.string() +
+                               " does not exist");
+    }
+    out.push_back(p);
+  }
+  if (out.empty()) throw std::runtime_error(dir_or_list.string() + ": the list names no scenario");
+  return out;
+}
+
+void parse_shard(const std::string& text, int& i, int& n) {
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    std::size_t a = 0, b = 0;
+    i = std::stoi(text.substr(0, slash), &a);
+    n = std::stoi(text.substr(slash + 1), &b);
+    if (a != slash || b != text.size() - slash - 1) throw std::invalid_argument("trailing text");
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--shard '" + text + "': expected i/n, e.g. 2/4");
+  }
+  if (n < 1 || i < 1 || i > n) throw std::invalid_argument("--shard '" + text + "': need 1 <= i <= n");
+}
+
+std::vector<fs::path> shard(const std::vector<fs::path>& all, int i, int n) {
+  if (n < 1 || i < 1 || i > n) throw std::invalid_argument("shard " + std::to_string(i) + "/" + std::to_string(n) + ": need 1 <= i <= n");
+  std::vector<fs::path> out;
+  for (std::size_t k = static_cast<std::size_t>(i - 1); k < all.size(); k += static_cast<std::size_t>(n)) out.push_back(all[k]);
+  return out;
+}
+
+std::uint64_t scenario_seed(std::uint64_t base, const std::string& id) {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
+  for (const unsigned char c : id) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  std::uint64_t z = base + 0x9E3779B97F4A7C15ULL * (h | 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+std::string progress_line(int done, int total, double elapsed_s, int width) {
+  const double f = total > 0 ? static_cast<double>(done) / total : 1.0;
+  const int fill = static_cast<int>(std::round(f * width));
+  std::string bar = "[" + std::string(static_cast<std::size_t>(fill), '#') +
+                    std::string(static_cast<std::size_t>(width - fill), '.') + "]";
+  char buf[160];
+  if (done > 0 && done < total) {
+    const double eta = elapsed_s / done * (total - done);
+    std::snprintf(buf, sizeof buf, " %d/%d %3.0f%%  elapsed %.0fs  ETA %.0fs", done, total, 100 * f, elapsed_s, eta);
+  } else {
+    std::snprintf(buf, sizeof buf, " %d/%d %3.0f%%  elapsed %.0fs", done, total, 100 * f, elapsed_s);
+  }
+  return bar + buf;
+}
+
+ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, const std::string& planner,
+                            const PerceptionConfig& perception, std::vector<StepTime>* steps, SimulationResult* full,
+                            const StepObserver& observer) {
+  ScenarioResult r;
+  r.file = file.filename().string();
+  r.scenario = file.stem().string();
+  r.method = method.name;
+  r.planner = (!planner.empty() && !method.planner_fixed) ? planner : method.planner;
+  r.perception = perception.name;
+  try {
+    const scenario::Scenario sc = scenario::read_scenario(file);
+    r.scenario = sc.benchmark_id;
+    if (sc.planning_problems.empty()) throw std::runtime_error(file.string() + ": no planning problem");
+    const scenario::PlanningProblem& pp = sc.planning_problems.front();
+    MethodContext ctx{&sc, file, pp.id};
+    MethodInstance inst = instantiate(method, ctx, planner);
+    ClosedLoop loop(sc, pp.id);
+    PerceptionConfig pc = perception;
+    pc.seed = scenario_seed(perception.seed, sc.benchmark_id);
+    SimulationResult sim = loop.run(*inst.planner, inst.predictor.get(), inst.risk.get(), pc, observer);
+    r.outcome = std::string(to_string(sim.outcome));
+    r.outcome_step = sim.outcome_step;
+    r.collision_obstacle = sim.collision_obstacle;
+    r.time_to_goal_s = sim.time_to_goal_s;
+    r.mean_speed_mps = sim.mean_speed_mps;
+    r.steps = sim.planned_steps;
+    r.plan_ms_mean = sim.plan_ms_mean;
+    r.plan_ms_max = sim.plan_ms_max;
+    if (steps != nullptr) {
+      for (const auto& s : sim.steps) {
+        if (s.step == sim.outcome_step) continue;  // the terminal step is not planned
+        steps->push_back({r.scenario, r.method, r.planner, r.perception, s.step, s.plan_ms});
+      }
+    }
+    if (full != nullptr) *full = std::move(sim);
+  } catch (const std::exception& e) {
+    r.outcome = "error";
+    r.error = e.what();
+  }
+  return r;
+}
+
+namespace {
+
+struct Task {
+  std::size_t scenario;
+  std::size_t method;
+};
+
+}  // namespace
+
+EvaluationOutput evaluate(const EvaluationRequest& req, std::ostream& progress_out) {
+  const fs::path methods_file = req.methods_file.empty() ? MethodRegistry::default_file() : req.methods_file;
+  const MethodRegistry registry = MethodRegistry::load(methods_file);
+  std::vector<MethodSpec> methods;
+  for (const auto& m : req.methods) methods.push_back(registry.spec(m));
+  if (methods.empty()) throw std::invalid_argument("evaluate: no method given");
+  const PerceptionConfig perception = perception_preset(req.perception);
+
+  std::vector<Task> tasks;
+  for (std::size_t s = 0; s < req.scenarios.size(); ++s) {
+    for (std::size_t m = 0; m < methods.size(); ++m) tasks.push_back({s, m});
+  }
+  const int total = static_cast<int>(tasks.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto show = [&](int done) {
+    if (req.progress) progress_out << "\r" << progress_line(done, total, elapsed()) << std::flush;
+  };
+
+  EvaluationOutput out;
+  const int jobs = std::max(1, std::min(req.jobs, total));
+  if (jobs == 1) {
+    show(0);
+    for (int i = 0; i < total; ++i) {
+      const Task& t = tasks[static_cast<std::size_t>(i)];
+      out.results.push_back(evaluate_one(req.scenarios[t.scenario], methods[t.method], req.planner, perception, &out.steps));
+      show(i + 1);
+    }
+  } else {
+    const fs::path tmp = fs::temp_directory_path() / ("uap_eval_" + std::to_string(::getpid()) + "_" +
+                                                      std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
+    fs::create_directories(tmp);
+    int pipefd[2];
+    if (::pipe(pipefd) != 0) throw std::runtime_error("evaluate: pipe() failed");
+    std::vector<pid_t> children;
+    std::cout.flush();
+    std::cerr.flush();
+    progress_out.flush();
+    for (int j = 0; j < jobs; ++j) {
+      const pid_t pid = ::fork();
+      if (pid < 0) throw std::runtime_error("evaluate: fork() failed");
+      if (pid == 0) {
+        ::close(pipefd[0]);
+        int rc = 0;
+        try {
+          std::vector<ScenarioResult> res;
+          std::vector<StepTime> st;
+          for (int i = j; i < total; i += jobs) {
+            const Task& t = tasks[static_cast<std::size_t>(i)];
+            res.push_back(evaluate_one(req.scenarios[t.scenario], methods[t.method], req.planner, perception, &st));
+            const char b = 1;
+            if (::write(pipefd[1], &b, 1) != 1) rc = 3;
+          }
+          std::ostringstream r, s;
+          write_results_csv(r, res);
+          write_steps_csv(s, st);
+          write_file_atomically(tmp / ("results_" + std::to_string(j) + ".csv"), r.str());
+          write_file_atomically(tmp / ("steps_" + std::to_string(j) + ".csv"), s.str());
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "uap evaluate: worker %d: %s\n", j, e.what());
+          rc = 4;
+        }
+        ::close(pipefd[1]);
+        ::_exit(rc);
+      }
+      children.push_back(pid);
+    }
+    ::close(pipefd[1]);
+    show(0);
+    int done = 0;
+    char buf[256];
+    for (;;) {
+      const ssize_t n = ::read(pipefd[0], buf, sizeof buf);
+      if (n > 0) {
+        done += static_cast<int>(n);
+        show(done);
+      } else if (n == 0 || errno != EINTR) {
+        break;
+      }
+    }
+    ::close(pipefd[0]);
+    bool ok = true;
+    for (const pid_t pid : children) {
+      int status = 0;
+      ::waitpid(pid, &status, 0);
+      ok = ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    }
+    if (!ok) {
+      std::error_code ec;
+      fs::remove_all(tmp, ec);
+      throw std::runtime_error("evaluate: a worker process failed");
+    }
+    for (int j = 0; j < jobs; ++j) {
+      auto r = read_results_csv(tmp / ("results_" + std::to_string(j) + ".csv"));
+      auto s = read_steps_csv(tmp / ("steps_" + std::to_string(j) + ".csv"));
+      out.results.insert(out.results.end(), r.begin(), r.end());
+      out.steps.insert(out.steps.end(), s.begin(), s.end());
+    }
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+  }
+  if (req.progress) progress_out << "\n";
+  sort_results(out.results);
+  sort_steps(out.steps);
+  return out;
+}
+
+}  // namespace uap::sim

@@ -1,0 +1,156 @@
+// Method registry (methods.yaml) and the planner / predictor / risk-model factory registries.
+#include "uap_sim/methods.hpp"
+
+#include "uap_sim/config_paths.hpp"
+#include "uap_sim/replay_planner.hpp"
+#include "uap_sim/solution.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdlib>
+#include <mutex>
+#include <stdexcept>
+
+namespace uap::sim {
+namespace {
+
+struct Registries {
+  std::map<std::string, PlannerFactory> planners;
+  std::map<std::string, PredictorFactory> predictors;
+  std::map<std::string, RiskFactory> risks;
+};
+
+std::unique_ptr<core::TrajectoryPlanner> make_solution_replay(const MethodSpec& spec, const MethodContext& ctx) {
+  if (ctx.scenario_file.empty()) {
+    throw std::runtime_error("method " + spec.name + ": needs the scenario's file to find its solution");
+  }
+  const auto path = solution_path_for(ctx.scenario_file);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw std::runtime_error("method " + spec.name + ": no solution file " + path.string() +
+                             " (the witness replays generated scenarios only)");
+  }
+  Solution s = read_solution(path);
+  if (ctx.planning_problem_id >= 0 && s.planning_problem_id != ctx.planning_problem_id) {
+    throw std::runtime_error(path.string() + ": solution is for planning problem " +
+                             std::to_string(s.planning_problem_id) + ", not " + std::to_string(ctx.planning_problem_id));
+  }
+  return std::make_unique<ReplayPlanner>(std::move(s.trajectory), s.first_step, spec.name);
+}
+
+Registries& registries() {
+  static Registries r = [] {
+    Registries x;
+    // Built-in types. Other packages add theirs with register_*() before evaluating.
+    x.planners["solution_replay"] = make_solution_replay;
+    x.predictors["none"] = [](const MethodSpec&, const MethodContext&) { return std::unique_ptr<core::Predictor>(); };
+    x.risks["none"] = [](const MethodSpec&, const MethodContext&) { return std::unique_ptr<core::RiskModel>(); };
+    return x;
+  }();
+  return r;
+}
+
+template <class M>
+std::string known_keys(const M& m) {
+  std::string s;
+  for (const auto& kv : m) s += (s.empty() ? "" : ", ") + kv.first;
+  return s;
+}
+
+}  // namespace
+
+void register_planner(const std::string& type, PlannerFactory factory) { registries().planners[type] = std::move(factory); }
+void register_predictor(const std::string& type, PredictorFactory factory) {
+  registries().predictors[type] = std::move(factory);
+}
+void register_risk_model(const std::string& type, RiskFactory factory) { registries().risks[type] = std::move(factory); }
+
+std::vector<std::string> planner_types() {
+  std::vector<std::string> out;
+  for (const auto& kv : registries().planners) out.push_back(kv.first);
+  return out;
+}
+
+MethodRegistry MethodRegistry::load(const std::filesystem::path& file) {
+  MethodRegistry reg;
+  reg.file_ = file;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(file.string() + ": cannot read methods: " + e.what());
+  }
+  const YAML::Node methods = root["methods"];
+  if (!methods || !methods.IsMap()) throw std::runtime_error(file.string() + ": no 'methods' map");
+  for (const auto& kv : methods) {
+    MethodSpec m;
+    m.name = kv.first.as<std::string>();
+    if (!kv.second.IsMap()) throw std::runtime_error(file.string() + ": method '" + m.name + "' is not a map");
+    for (const auto& f : kv.second) {
+      const std::string key = f.first.as<std::string>();
+      try {
+        if (key == "planner") m.planner = f.second.as<std::string>();
+        else if (key == "planner_fixed") m.planner_fixed = f.second.as<bool>();
+        else if (key == "predictor") m.predictor = f.second.as<std::string>();
+        else if (key == "risk") m.risk = f.second.as<std::string>();
+        else if (key == "description") m.description = f.second.as<std::string>();
+        else if (f.second.IsScalar()) m.params[key] = f.second.as<std::string>();
+        else throw std::runtime_error("value is not a scalar");
+      } catch (const std::exception& e) {
+        throw std::runtime_error(file.string() + ": method '" + m.name + "': key '" + key + "': " + e.what());
+      }
+    }
+    reg.methods_.push_back(std::move(m));
+  }
+  return reg;
+}
+
+std::filesystem::path MethodRegistry::default_file() {
+  if (const char* env = std::getenv("UAP_METHODS"); env != nullptr && *env != '\0') return env;
+  const std::filesystem::path local = std::filesystem::path("scenarios") / "experiments" / "methods.yaml";
+  std::error_code ec;
+  if (std::filesystem::exists(local, ec)) return local;
+  return source_repo_root() / "scenarios" / "experiments" / "methods.yaml";
+}
+
+const MethodSpec& MethodRegistry::spec(const std::string& name) const {
+  for (const auto& m : methods_) {
+    if (m.name == name) return m;
+  }
+  std::string known;
+  for (const auto& m : methods_) known += (known.empty() ? "" : ", ") + m.name;
+  throw std::invalid_argument(file_.string() + ": unknown method '" + name + "' (known: " + known + ")");
+}
+
+std::vector<std::string> MethodRegistry::names() const {
+  std::vector<std::string> out;
+  for (const auto& m : methods_) out.push_back(m.name);
+  return out;
+}
+
+MethodInstance instantiate(const MethodSpec& spec, const MethodContext& context, const std::string& planner_override) {
+  auto& r = registries();
+  const std::string planner = (!planner_override.empty() && !spec.planner_fixed) ? planner_override : spec.planner;
+  const auto p = r.planners.find(planner);
+  if (p == r.planners.end()) {
+    throw std::invalid_argument("method " + spec.name + ": planner type '" + planner + "' is not available (have: " +
+                                known_keys(r.planners) + ")");
+  }
+  const auto pr = r.predictors.find(spec.predictor);
+  if (pr == r.predictors.end()) {
+    throw std::invalid_argument("method " + spec.name + ": predictor type '" + spec.predictor +
+                                "' is not available (have: " + known_keys(r.predictors) + ")");
+  }
+  const auto rk = r.risks.find(spec.risk);
+  if (rk == r.risks.end()) {
+    throw std::invalid_argument("method " + spec.name + ": risk model type '" + spec.risk +
+                                "' is not available (have: " + known_keys(r.risks) + ")");
+  }
+  MethodInstance m;
+  m.planner = p->second(spec, context);
+  m.predictor = pr->second(spec, context);
+  m.risk = rk->second(spec, context);
+  return m;
+}
+
+}  // namespace uap::sim

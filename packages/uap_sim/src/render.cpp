@@ -1,0 +1,212 @@
+// Frames of a closed-loop run and its time-series plots, with cairomm.
+#include "uap_sim/render.hpp"
+
+#include "uap_core/occupancy.hpp"
+
+#include <cairomm/context.h>
+#include <cairomm/surface.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace uap::sim {
+namespace {
+
+using Ctx = Cairo::RefPtr<Cairo::Context>;
+
+struct View {
+  double cx, cy, scale;
+  int w, h;
+  [[nodiscard]] double px(double x) const { return 0.5 * w + (x - cx) * scale; }
+  [[nodiscard]] double py(double y) const { return 0.5 * h - (y - cy) * scale; }
+};
+
+void poly(const Ctx& cr, const View& v, const core::Polygon2& p) {
+  if (p.empty()) return;
+  cr->move_to(v.px(p[0].x()), v.py(p[0].y()));
+  for (std::size_t i = 1; i < p.size(); ++i) cr->line_to(v.px(p[i].x()), v.py(p[i].y()));
+  cr->close_path();
+}
+
+void text(const Ctx& cr, double x, double y, const std::string& s, double size) {
+  cr->select_font_face("sans", Cairo::ToyFontFace::Slant::NORMAL, Cairo::ToyFontFace::Weight::NORMAL);
+  cr->set_font_size(size);
+  cr->move_to(x, y);
+  cr->show_text(s);
+}
+
+void save_png(const Cairo::RefPtr<Cairo::ImageSurface>& surface, const std::filesystem::path& file) {
+  const auto tmp = file.parent_path() / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()));
+  try {
+    surface->write_to_png(tmp.string());
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file.string() + ": cannot write PNG: " + e.what());
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) throw std::runtime_error(file.string() + ": cannot rename the temporary PNG into place");
+}
+
+void draw_frame(const scenario::Scenario& sc, const SimulationResult& res, std::size_t idx,
+                const RunRenderOptions& o, const std::filesystem::path& file) {
+  const StepRecord& rec = res.steps[idx];
+  auto surface = Cairo::ImageSurface::create(Cairo::Surface::Format::ARGB32, o.width_px, o.height_px);
+  auto cr = Cairo::Context::create(surface);
+  cr->set_source_rgb(1, 1, 1);
+  cr->paint();
+  View v{rec.ego.x, rec.ego.y, std::min(o.width_px, o.height_px) / (2.0 * o.view_ahead_m), o.width_px, o.height_px};
+  for (const auto& [id, l] : sc.lanelets) {
+    poly(cr, v, core::lanelet_polygon(l.left_bound, l.right_bound));
+    cr->set_source_rgb(0.86, 0.86, 0.86);
+    cr->fill_preserve();
+    cr->set_source_rgb(0.6, 0.6, 0.6);
+    cr->set_line_width(0.8);
+    cr->stroke();
+  }
+  for (const auto& pp : sc.planning_problems) {
+    for (const auto& g : pp.goals) {
+      if (!g.position) continue;
+      for (const auto& sh : g.position->shapes) poly(cr, v, scenario::shape_polygon(sh, core::Vec2::Zero(), 0.0));
+      cr->set_source_rgba(0.15, 0.7, 0.25, 0.35);
+      cr->fill();
+    }
+  }
+  const std::set<int> seen(rec.observed_ids.begin(), rec.observed_ids.end());
+  const bool planned = idx + 1 < res.steps.size();  // the terminal step has no observation
+  for (const auto& ob : sc.obstacles) {
+    const auto st = ob.role == scenario::ObstacleRole::static_obstacle ? ob.initial_state : ob.state_at(rec.step);
+    if (!st) continue;
+    poly(cr, v, scenario::shape_polygon(ob.shape, st->position, st->orientation));
+    const bool observed = !planned || seen.count(ob.id) > 0;
+    if (observed) {
+      cr->set_source_rgb(0.16, 0.38, 0.75);
+      cr->fill_preserve();
+      cr->set_source_rgb(0.05, 0.15, 0.4);
+    } else {
+      cr->set_source_rgb(0.93, 0.93, 0.93);
+      cr->fill_preserve();
+      cr->set_source_rgb(0.5, 0.5, 0.5);
+    }
+    cr->set_line_width(1.0);
+    cr->stroke();
+    if (res.outcome == Outcome::collision && ob.id == res.collision_obstacle && rec.step == res.outcome_step) {
+      poly(cr, v, scenario::shape_polygon(ob.shape, st->position, st->orientation));
+      cr->set_source_rgb(0.9, 0.1, 0.1);
+      cr->set_line_width(3.0);
+      cr->stroke();
+    }
+  }
+  // Driven path so far, then the ego.
+  cr->set_source_rgb(0.85, 0.2, 0.2);
+  cr->set_line_width(1.5);
+  for (std::size_t i = 0; i <= idx && i < res.driven.states.size(); ++i) {
+    const auto& s = res.driven.states[i];
+    if (i == 0) cr->move_to(v.px(s.x), v.py(s.y));
+    else cr->line_to(v.px(s.x), v.py(s.y));
+  }
+  cr->stroke();
+  const core::VehicleParameters veh;
+  poly(cr, v, core::footprint(rec.ego, veh.length_m, veh.width_m).polygon());
+  cr->set_source_rgb(0.85, 0.1, 0.1);
+  cr->fill();
+  cr->set_source_rgb(0, 0, 0);
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "step %d  t = %.1f s  v = %.1f m/s  seen %d of %d", rec.step, rec.step * sc.dt,
+                rec.ego.v, rec.observed, rec.present);
+  text(cr, 10, 22, o.title, 15);
+  text(cr, 10, 44, buf, 14);
+  if (!planned) {
+    std::snprintf(buf, sizeof buf, "outcome: %s", std::string(to_string(res.outcome)).c_str());
+    text(cr, 10, 66, buf, 14);
+  }
+  text(cr, 10, o.height_px - 12.0, "red: ego · blue: perceived obstacle · light grey: not perceived · green: goal", 12);
+  save_png(surface, file);
+}
+
+void draw_panel(const Ctx& cr, double x0, double y0, double w, double h, const std::string& title,
+                const std::vector<double>& t, const std::vector<double>& y, double t_max) {
+  cr->set_source_rgb(0, 0, 0);
+  cr->set_line_width(1.0);
+  cr->rectangle(x0, y0, w, h);
+  cr->stroke();
+  text(cr, x0, y0 - 6, title, 13);
+  bool any = false;
+  double ymax = 0.0;
+  for (const double v : y) {
+    if (v >= 0) {
+      any = true;
+      ymax = std::max(ymax, v);
+    }
+  }
+  if (!any) {
+    cr->set_source_rgb(0.5, 0.5, 0.5);
+    text(cr, x0 + 0.5 * w - 60, y0 + 0.5 * h, "not computed", 14);
+    return;
+  }
+  ymax = ymax > 0 ? ymax * 1.1 : 1.0;
+  cr->set_source_rgb(0.3, 0.3, 0.3);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", ymax);
+  text(cr, x0 - 45, y0 + 10, buf, 11);
+  text(cr, x0 - 15, y0 + h, "0", 11);
+  std::snprintf(buf, sizeof buf, "%.1f s", t_max);
+  text(cr, x0 + w - 30, y0 + h + 14, buf, 11);
+  cr->set_source_rgb(0.1, 0.3, 0.8);
+  cr->set_line_width(1.8);
+  bool first = true;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (y[i] < 0) {
+      first = true;
+      continue;
+    }
+    const double px = x0 + w * t[i] / std::max(t_max, 1e-9);
+    const double py = y0 + h - h * y[i] / ymax;
+    if (first) cr->move_to(px, py);
+    else cr->line_to(px, py);
+    first = false;
+  }
+  cr->stroke();
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> render_run(const scenario::Scenario& sc, const SimulationResult& res,
+                                              const std::filesystem::path& dir, const RunRenderOptions& o) {
+  std::filesystem::create_directories(dir);
+  std::vector<std::filesystem::path> files;
+  const int every = std::max(1, o.frame_every_steps);
+  for (std::size_t i = 0; i < res.steps.size(); ++i) {
+    if (i % static_cast<std::size_t>(every) != 0 && i + 1 != res.steps.size()) continue;
+    char name[64];
+    std::snprintf(name, sizeof name, "frame_%04d.png", res.steps[i].step);
+    files.push_back(dir / name);
+    draw_frame(sc, res, i, o, files.back());
+  }
+  std::vector<double> t, speed, risk_gt, risk_pred;
+  for (const auto& s : res.steps) {
+    t.push_back(s.step * sc.dt);
+    speed.push_back(s.ego.v);
+    risk_gt.push_back(s.risk_ground_truth);
+    risk_pred.push_back(s.risk_prediction);
+  }
+  const double t_max = t.empty() ? 1.0 : t.back();
+  const int W = 900, H = 760;
+  auto surface = Cairo::ImageSurface::create(Cairo::Surface::Format::ARGB32, W, H);
+  auto cr = Cairo::Context::create(surface);
+  cr->set_source_rgb(1, 1, 1);
+  cr->paint();
+  cr->set_source_rgb(0, 0, 0);
+  text(cr, 20, 24, o.title + "  (outcome: " + std::string(to_string(res.outcome)) + ")", 14);
+  draw_panel(cr, 70, 60, W - 100, 190, "speed [m/s]", t, speed, t_max);
+  draw_panel(cr, 70, 300, W - 100, 190, "risk (ground truth)", t, risk_gt, t_max);
+  draw_panel(cr, 70, 540, W - 100, 190, "risk (prediction)", t, risk_pred, t_max);
+  files.push_back(dir / "timeseries.png");
+  save_png(surface, files.back());
+  return files;
+}
+
+}  // namespace uap::sim

@@ -1,0 +1,308 @@
+// The closed loop: replayed obstacles, perception, prediction, planning, execution, and the
+// per-step collision / road / goal checks that decide the outcome.
+#include "uap_sim/simulator.hpp"
+
+#include "uap_core/collision.hpp"
+#include "uap_core/occupancy.hpp"
+#include "uap_scenario/goal.hpp"
+#include "uap_scenario/routing.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <variant>
+
+namespace uap::sim {
+
+std::string_view to_string(Outcome o) {
+  switch (o) {
+    case Outcome::success: return "success";
+    case Outcome::late: return "late";
+    case Outcome::collision: return "collision";
+    case Outcome::off_road: return "off_road";
+    case Outcome::timeout: return "timeout";
+  }
+  return "timeout";
+}
+
+Outcome parse_outcome(std::string_view s) {
+  for (const Outcome o : {Outcome::success, Outcome::late, Outcome::collision, Outcome::off_road, Outcome::timeout}) {
+    if (to_string(o) == s) return o;
+  }
+  throw std::invalid_argument("unknown outcome '" + std::string(s) + "'");
+}
+
+core::State initial_ego_state(const scenario::Scenario& sc, const scenario::PlanningProblem& p) {
+  core::State s;
+  s.t_s = p.initial_state.time_step * sc.dt;
+  s.x = p.initial_state.position.x();
+  s.y = p.initial_state.position.y();
+  s.yaw = p.initial_state.orientation;
+  s.v = p.initial_state.velocity;
+  s.a = p.initial_state.acceleration.value_or(0.0);
+  return s;
+}
+
+namespace {
+
+core::Vec2 shape_center(const scenario::Shape& sh) {
+  if (const auto* r = std::get_if<scenario::Rectangle>(&sh)) return r->center;
+  if (const auto* c = std::get_if<scenario::Circle>(&sh)) return c->center;
+  const auto& pts = std::get<scenario::Polygon>(sh).points;
+  core::Vec2 m = core::Vec2::Zero();
+  for (const auto& p : pts) m += p;
+  return pts.empty() ? m : m / static_cast<double>(pts.size());
+}
+
+}  // namespace
+
+core::PlanningGoal planning_goal(const scenario::Scenario& sc, const scenario::PlanningProblem& p,
+                                 const core::ReferencePath* reference) {
+  core::PlanningGoal g;
+  if (p.goals.empty()) return g;
+  const scenario::GoalState& gs = p.goals.front();
+  g.time_s = {gs.time_step.lo * sc.dt, gs.time_step.hi * sc.dt};
+  if (gs.velocity) g.velocity = core::Interval{gs.velocity->lo, gs.velocity->hi};
+  g.s_goal_m = reference != nullptr ? reference->length() : 0.0;
+  if (reference != nullptr && gs.position && !gs.position->empty()) {
+    core::Vec2 c = core::Vec2::Zero();
+    if (!gs.position->shapes.empty()) {
+      c = shape_center(gs.position->shapes.front());
+    } else {
+      const auto line = sc.lanelet(gs.position->lanelets.front()).center_line();
+      c = line.front();
+    }
+    try {
+      g.s_goal_m = reference->to_frenet(c).s;
+    } catch (const std::exception&) {
+      // goal centre outside the frame: keep the end of the path
+    }
+  }
+  return g;
+}
+
+struct ClosedLoop::Fixtures {
+  core::DrivableArea drivable;
+  std::optional<core::ReferencePath> reference;
+  core::PlanningGoal goal;
+  int goal_hi_max = 0;
+  std::vector<std::vector<WorldObstacle>> world;     // index step - first_step
+  std::vector<std::vector<core::Polygon2>> polygons;  // non-rectangle shapes (empty polygon for boxes)
+  std::vector<WorldObstacle> empty;
+};
+
+ClosedLoop::ClosedLoop(const scenario::Scenario& sc, int planning_problem_id, SimulationConfig config)
+    : scenario_(&sc), problem_(nullptr), config_(std::move(config)), fx_(std::make_unique<Fixtures>()) {
+  for (const auto& p : sc.planning_problems) {
+    if (p.id == planning_problem_id || planning_problem_id < 0) {
+      problem_ = &p;
+      break;
+    }
+  }
+  if (problem_ == nullptr) {
+    throw std::invalid_argument("scenario " + sc.benchmark_id + ": no planning problem " +
+                                std::to_string(planning_problem_id));
+  }
+  fx_->drivable = scenario::drivable_area(sc);
+  if (const auto route = scenario::find_route(sc, *problem_)) {
+    try {
+      fx_->reference = scenario::reference_path(*route);
+    } catch (const std::exception&) {
+      fx_->reference.reset();
+    }
+  }
+  fx_->goal = planning_goal(sc, *problem_, reference());
+  first_step_ = problem_->initial_state.time_step;
+  int goal_hi = first_step_;
+  for (const auto& g : problem_->goals) goal_hi = std::max(goal_hi, g.time_step.hi);
+  fx_->goal_hi_max = goal_hi;
+  int traffic_end = -1;
+  for (const auto& o : sc.obstacles) {
+    if (o.role == scenario::ObstacleRole::dynamic_obstacle && o.initial_state) traffic_end = std::max(traffic_end, o.last_step());
+  }
+  limit_step_ = goal_hi + config_.extra_steps;
+  if (config_.stop_at_traffic_end && traffic_end >= 0 && traffic_end < limit_step_) {
+    limit_step_ = std::max(goal_hi, traffic_end);
+  }
+  const int n = limit_step_ - first_step_ + 1;
+  fx_->world.assign(static_cast<std::size_t>(std::max(n, 0)), {});
+  fx_->polygons.assign(fx_->world.size(), {});
+  for (const auto& o : sc.obstacles) {
+    if (o.role != scenario::ObstacleRole::dynamic_obstacle && o.role != scenario::ObstacleRole::static_obstacle) continue;
+    if (!o.initial_state) continue;
+    const bool is_static = o.role == scenario::ObstacleRole::static_obstacle;
+    const bool is_rect = std::holds_alternative<scenario::Rectangle>(o.shape);
+    for (int k = first_step_; k <= limit_step_; ++k) {
+      const auto st = is_static ? o.initial_state : o.state_at(k);
+      if (!st) continue;
+      WorldObstacle w;
+      w.id = o.id;
+      w.type = o.type;
+      w.is_static = is_static;
+      w.length_m = o.length();
+      w.width_m = o.width();
+      w.state.t_s = k * sc.dt;
+      w.state.x = st->position.x();
+      w.state.y = st->position.y();
+      w.state.yaw = st->orientation;
+      w.state.v = st->velocity;
+      w.state.a = st->acceleration.value_or(0.0);
+      if (const auto* r = std::get_if<scenario::Rectangle>(&o.shape)) {
+        // A rectangle may be offset / rotated inside the obstacle frame.
+        const core::Vec2 off(r->center.x() * std::cos(w.state.yaw) - r->center.y() * std::sin(w.state.yaw),
+                             r->center.x() * std::sin(w.state.yaw) + r->center.y() * std::cos(w.state.yaw));
+        w.state.x += off.x();
+        w.state.y += off.y();
+        w.state.yaw += r->orientation;
+      }
+      const auto idx = static_cast<std::size_t>(k - first_step_);
+      fx_->world[idx].push_back(w);
+      fx_->polygons[idx].push_back(is_rect ? core::Polygon2{} : scenario::shape_polygon(o.shape, st->position, st->orientation));
+    }
+  }
+}
+
+ClosedLoop::~ClosedLoop() = default;
+
+const std::vector<WorldObstacle>& ClosedLoop::world_at(int step) const {
+  if (step < first_step_ || step > limit_step_) return fx_->empty;
+  return fx_->world[static_cast<std::size_t>(step - first_step_)];
+}
+const core::DrivableArea& ClosedLoop::drivable() const { return fx_->drivable; }
+const core::ReferencePath* ClosedLoop::reference() const { return fx_->reference ? &*fx_->reference : nullptr; }
+
+ClosedLoop::Check ClosedLoop::check(const core::State& ego, int step) const {
+  Check c;
+  const core::OrientedBox box = core::footprint(ego, config_.vehicle.length_m, config_.vehicle.width_m);
+  const double r_ego = 0.5 * std::hypot(config_.vehicle.length_m, config_.vehicle.width_m);
+  if (step >= first_step_ && step <= limit_step_) {
+    const auto idx = static_cast<std::size_t>(step - first_step_);
+    const auto& world = fx_->world[idx];
+    const auto& polys = fx_->polygons[idx];
+    for (std::size_t i = 0; i < world.size(); ++i) {
+      const auto& w = world[i];
+      const double r = 0.5 * std::hypot(w.length_m, w.width_m) + r_ego;
+      if (std::hypot(w.state.x - ego.x, w.state.y - ego.y) > r + 1e-6) continue;
+      const bool hit = polys[i].empty() ? core::boxes_overlap(box, core::footprint(w.state, w.length_m, w.width_m))
+                                        : core::polygons_intersect(box.polygon(), polys[i]);
+      if (hit && (!c.collision || w.id < c.obstacle_id)) {
+        c.collision = true;
+        c.obstacle_id = w.id;
+      }
+    }
+  }
+  c.off_road = !fx_->drivable.empty() && !fx_->drivable.contains(box);
+  return c;
+}
+
+SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predictor* predictor,
+                                 const core::RiskModel* risk, const PerceptionConfig& perception_config,
+                                 const StepObserver& observer) const {
+  SimulationResult res;
+  res.limit_step = limit_step_;
+  const double dt = scenario_->dt;
+  Perception perception(perception_config);
+  core::State ego = initial_ego_state(*scenario_, *problem_);
+  const core::PredictionSet empty_predictions;
+  double speed_sum = 0.0;
+  int speed_n = 0;
+  for (int k = first_step_;; ++k) {
+    ego.t_s = k * dt;
+    res.driven.states.push_back(ego);
+    speed_sum += ego.v;
+    ++speed_n;
+    StepRecord rec;
+    rec.step = k;
+    rec.ego = ego;
+    rec.present = static_cast<int>(world_at(k).size());
+
+    const Check c = check(ego, k);
+    bool done = false;
+    if (c.collision) {
+      res.outcome = Outcome::collision;
+      res.collision_obstacle = c.obstacle_id;
+      done = true;
+    } else if (c.off_road) {
+      res.outcome = Outcome::off_road;
+      done = true;
+    } else {
+      const scenario::GoalCheck g = scenario::check_goal(*scenario_, *problem_, ego, k);
+      if (g.reached) {
+        res.outcome = Outcome::success;
+        res.goal_index = g.goal_index;
+        done = true;
+      } else if (g.position_ok && k > fx_->goal_hi_max) {
+        res.outcome = Outcome::late;
+        done = true;
+      } else if (k >= limit_step_) {
+        res.outcome = Outcome::timeout;
+        done = true;
+      }
+    }
+    if (done) {
+      res.outcome_step = k;
+      if (res.outcome == Outcome::success || res.outcome == Outcome::late) res.time_to_goal_s = (k - first_step_) * dt;
+      res.steps.push_back(rec);
+      if (observer) observer(rec, {}, nullptr);
+      break;
+    }
+
+    const auto t_start = std::chrono::steady_clock::now();
+    const std::vector<core::ObservedObstacle> observed = perception.observe(k, ego, world_at(k));
+    core::PredictionSet predictions;
+    if (predictor != nullptr) {
+      predictions = predictor->predict(observed, ego.t_s, config_.horizon_steps, dt);
+    } else {
+      predictions.t0_s = ego.t_s;
+      predictions.dt_s = dt;
+    }
+    core::PlanningContext ctx;
+    ctx.ego = ego;
+    ctx.vehicle = config_.vehicle;
+    ctx.reference = reference();
+    ctx.drivable = &fx_->drivable;
+    ctx.predictions = &predictions;
+    ctx.risk = risk;
+    ctx.goal = fx_->goal;
+    const core::PlanResult plan = planner.plan(ctx);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
+    (void)empty_predictions;
+
+    rec.plan_ms = ms;
+    rec.status = plan.status;
+    rec.observed = static_cast<int>(observed.size());
+    rec.observed_ids.reserve(observed.size());
+    for (const auto& o : observed) rec.observed_ids.push_back(o.id);
+    if (risk != nullptr && !plan.trajectory.empty()) {
+      rec.risk_prediction = risk->evaluate(plan.trajectory, config_.vehicle, predictions).total;
+    }
+    res.plan_ms.push_back(ms);
+    res.steps.push_back(rec);
+    if (observer) observer(rec, observed, &plan);
+
+    core::State next;
+    if (plan.trajectory.states.size() >= 2) {
+      next = plan.trajectory.states[1];
+    } else {
+      // No usable plan: the ego keeps its speed and heading for one step.
+      next = ego;
+      next.x += ego.v * std::cos(ego.yaw) * dt;
+      next.y += ego.v * std::sin(ego.yaw) * dt;
+    }
+    ego = next;
+  }
+  res.mean_speed_mps = speed_n > 0 ? speed_sum / speed_n : 0.0;
+  res.planned_steps = static_cast<int>(res.plan_ms.size());
+  if (!res.plan_ms.empty()) {
+    double s = 0.0;
+    for (const double v : res.plan_ms) {
+      s += v;
+      res.plan_ms_max = std::max(res.plan_ms_max, v);
+    }
+    res.plan_ms_mean = s / static_cast<double>(res.plan_ms.size());
+  }
+  return res;
+}
+
+}  // namespace uap::sim

@@ -1,0 +1,301 @@
+// `uap generate`, `uap run`, `uap evaluate`, `uap merge-results` (DESIGN §11), over uap_sim.
+#include "commands.hpp"
+
+#include "uap_scenario/io.hpp"
+#include "uap_sim/evaluation.hpp"
+#include "uap_sim/generator.hpp"
+#include "uap_sim/methods.hpp"
+#include "uap_sim/metrics.hpp"
+#include "uap_sim/render.hpp"
+#include "uap_sim/simulator.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <tuple>
+
+namespace uap::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string x; std::getline(ss, x, ',');) {
+    if (!x.empty()) out.push_back(x);
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------ generate
+struct GenerateArgs {
+  std::string out;
+  int count = 0;
+  std::uint64_t seed = 1;
+  std::string kinds;
+  std::string preset;
+  std::string config;
+  int jobs = 1;
+};
+
+int run_generate(const GenerateArgs& a) {
+  try {
+    sim::DatasetRequest req;
+    req.out = a.out;
+    req.seed = a.seed;
+    req.jobs = std::max(1, a.jobs);
+    req.kinds = sim::parse_kinds(a.kinds);
+    req.config = a.config.empty() ? sim::GeneratorConfig{} : sim::load_generator_config(a.config);
+    if (!a.preset.empty()) {
+      if (a.preset != "paper") throw std::invalid_argument("--preset '" + a.preset + "': the only preset is 'paper'");
+      req.count = a.count > 0 ? a.count : 2000;  // the paper's dataset: 2000 scenarios, 3:1:1
+    } else {
+      if (a.count < 1) throw std::invalid_argument("--count N (N >= 1) is required without --preset");
+      req.count = a.count;
+    }
+    const auto entries = sim::generate_dataset(req, &std::cerr);
+    std::map<std::string, int> per_kind, per_split;
+    int rare = 0;
+    for (const auto& e : entries) {
+      ++per_kind[std::string(sim::to_string(e.kind))];
+      ++per_split[e.split];
+      rare += e.rare.empty() ? 0 : 1;
+    }
+    std::cout << "wrote " << entries.size() << " scenarios (+ solutions) to " << a.out << ":";
+    for (const auto& [k, n] : per_kind) std::cout << " " << k << " " << n;
+    std::cout << "\nsplit (split.json): train " << per_split["train"] << ", validation " << per_split["validation"]
+              << ", test " << per_split["test"] << "; " << rare
+              << " with rare behaviours (manifest.csv)\n";
+    return kOk;
+  } catch (const std::exception& e) {
+    std::cerr << "uap generate: " << e.what() << "\n";
+    return kBadInput;
+  }
+}
+
+// ------------------------------------------------------------------ run
+struct RunArgs {
+  std::string file;
+  std::string method;
+  std::string planner;
+  std::string perception = "ideal";
+  std::string render;
+  std::string methods_file;
+  bool json = false;
+};
+
+nlohmann::json step_json(const sim::StepRecord& s) {
+  nlohmann::json j = {{"step", s.step},
+                      {"t_s", s.ego.t_s},
+                      {"x", s.ego.x},
+                      {"y", s.ego.y},
+                      {"yaw", s.ego.yaw},
+                      {"v", s.ego.v},
+                      {"a", s.ego.a},
+                      {"plan_ms", s.plan_ms},
+                      {"status", std::string(core::to_string(s.status))},
+                      {"observed", s.observed},
+                      {"present", s.present},
+                      {"observed_ids", s.observed_ids}};
+  j["risk_prediction"] = s.risk_prediction >= 0 ? nlohmann::json(s.risk_prediction) : nlohmann::json(nullptr);
+  j["risk_ground_truth"] = s.risk_ground_truth >= 0 ? nlohmann::json(s.risk_ground_truth) : nlohmann::json(nullptr);
+  return j;
+}
+
+int run_run(const RunArgs& a) {
+  sim::MethodSpec method;
+  sim::PerceptionConfig perception;
+  try {
+    const auto reg = sim::MethodRegistry::load(a.methods_file.empty() ? sim::MethodRegistry::default_file() : fs::path(a.methods_file));
+    method = reg.spec(a.method);
+    perception = sim::perception_preset(a.perception);
+    if (!fs::exists(a.file)) throw std::runtime_error(a.file + ": no such file");
+  } catch (const std::exception& e) {
+    std::cerr << "uap run: " << e.what() << "\n";
+    return kBadInput;
+  }
+  sim::SimulationResult full;
+  const sim::ScenarioResult r = sim::evaluate_one(a.file, method, a.planner, perception, nullptr, &full);
+  if (r.outcome == "error") {
+    std::cerr << "uap run: " << r.error << "\n";
+    return kBadInput;
+  }
+  nlohmann::json outcome = {{"file", a.file},
+                            {"scenario", r.scenario},
+                            {"method", r.method},
+                            {"planner", r.planner},
+                            {"perception", r.perception},
+                            {"outcome", r.outcome},
+                            {"outcome_step", r.outcome_step},
+                            {"collision_obstacle", r.collision_obstacle >= 0 ? nlohmann::json(r.collision_obstacle) : nlohmann::json(nullptr)},
+                            {"time_to_goal_s", r.time_to_goal_s >= 0 ? nlohmann::json(r.time_to_goal_s) : nlohmann::json(nullptr)},
+                            {"mean_speed_mps", r.mean_speed_mps},
+                            {"steps", r.steps},
+                            {"plan_ms_mean", r.plan_ms_mean},
+                            {"plan_ms_max", r.plan_ms_max}};
+  try {
+    if (!a.render.empty()) {
+      fs::create_directories(a.render);
+      std::ostringstream log;
+      for (const auto& s : full.steps) log << step_json(s).dump() << "\n";
+      log << nlohmann::json{{"outcome", outcome}}.dump() << "\n";
+      sim::write_file_atomically(fs::path(a.render) / "steps.jsonl", log.str());
+      const auto sc = scenario::read_scenario(a.file);
+      sim::RunRenderOptions ro;
+      ro.title = r.scenario + " · " + r.method + " · " + r.perception;
+      const auto files = sim::render_run(sc, full, a.render, ro);
+      if (!a.json) std::cout << "wrote " << a.render << "/steps.jsonl and " << files.size() << " pictures\n";
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "uap run: " << e.what() << "\n";
+    return kBadInput;
+  }
+  if (a.json) {
+    for (const auto& s : full.steps) std::cout << step_json(s).dump() << "\n";
+    std::cout << nlohmann::json{{"outcome", outcome}}.dump() << "\n";
+  } else {
+    std::cout << r.scenario << ": " << r.outcome << " at step " << r.outcome_step;
+    if (r.collision_obstacle >= 0) std::cout << " (obstacle " << r.collision_obstacle << ")";
+    std::cout << ", mean speed " << r.mean_speed_mps << " m/s, " << r.steps << " planned steps, plan "
+              << r.plan_ms_mean << " ms mean\n";
+  }
+  return kOk;
+}
+
+// ------------------------------------------------------------------ evaluate / merge
+struct EvaluateArgs {
+  std::string scenarios;
+  std::string methods;
+  std::string planner;
+  std::string perception = "ideal";
+  int jobs = 1;
+  std::string shard;
+  std::string out = "out/evaluate";
+  std::string methods_file;
+  bool json = false;
+  bool quiet = false;
+};
+
+void print_summary(const std::vector<sim::Summary>& s, bool json) {
+  if (json) {
+    std::cout << sim::summary_json(s).dump(2) << "\n";
+  } else {
+    sim::write_summary_markdown(std::cout, s);
+  }
+}
+
+int run_evaluate(const EvaluateArgs& a) {
+  sim::EvaluationRequest req;
+  try {
+    req.scenarios = sim::list_scenarios(a.scenarios);
+    if (!a.shard.empty()) {
+      int i = 0, n = 0;
+      sim::parse_shard(a.shard, i, n);
+      req.scenarios = sim::shard(req.scenarios, i, n);
+    }
+    req.methods = split_list(a.methods);
+    req.planner = a.planner;
+    req.perception = a.perception;
+    req.jobs = std::max(1, a.jobs);
+    req.methods_file = a.methods_file;
+    req.progress = !a.quiet;
+    const auto out = sim::evaluate(req, std::cerr);
+    const auto summaries = sim::write_result_dir(a.out, out.results, out.steps);
+    print_summary(summaries, a.json);
+    if (!a.json) std::cout << "\nresults in " << a.out << "/ (results.csv, steps.csv, summary.json, summary.md)\n";
+    int errors = 0;
+    for (const auto& r : out.results) {
+      if (r.outcome == "error") {
+        ++errors;
+        std::cerr << "uap evaluate: " << r.file << " (" << r.method << "): " << r.error << "\n";
+      }
+    }
+    return errors == 0 ? kOk : kFailed;
+  } catch (const std::exception& e) {
+    std::cerr << "uap evaluate: " << e.what() << "\n";
+    return kBadInput;
+  }
+}
+
+int run_merge(const std::vector<std::string>& dirs, const std::string& out, bool json) {
+  try {
+    std::vector<sim::ScenarioResult> results;
+    std::vector<sim::StepTime> steps;
+    for (const auto& d : dirs) sim::read_result_dir(d, results, steps);
+    std::set<std::tuple<std::string, std::string, std::string, std::string>> seen;
+    for (const auto& r : results) {
+      if (!seen.insert({r.method, r.planner, r.perception, r.file}).second) {
+        throw std::runtime_error("scenario " + r.file + " (" + r.method + ", " + r.planner + ", " + r.perception +
+                                 ") is in more than one shard");
+      }
+    }
+    const auto summaries = sim::write_result_dir(out, results, steps);
+    print_summary(summaries, json);
+    if (!json) std::cout << "\nmerged " << dirs.size() << " result folders into " << out << "/\n";
+    return kOk;
+  } catch (const std::exception& e) {
+    std::cerr << "uap merge-results: " << e.what() << "\n";
+    return kBadInput;
+  }
+}
+
+}  // namespace
+
+void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
+  auto g = std::make_shared<GenerateArgs>();
+  auto* gen = app.add_subcommand("generate", "generate CommonRoad 2020a scenarios with traffic, witness solutions and a 3:1:1 split");
+  gen->add_option("--out", g->out, "output folder")->required();
+  gen->add_option("--count", g->count, "number of scenarios (required unless --preset)");
+  gen->add_option("--seed", g->seed, "dataset seed; the same seed gives the same files");
+  gen->add_option("--kinds", g->kinds, "comma list of highway,merge,intersection,tjunction (default: all, round robin)");
+  gen->add_option("--preset", g->preset, "'paper': the paper-sized dataset, 2000 scenarios split 3:1:1");
+  gen->add_option("--jobs", g->jobs, "worker processes (default 1)");
+  gen->add_option("--config", g->config, "generator parameters (YAML, see packages/uap_sim/config/generator.yaml)");
+  out.push_back({gen, [g] { return run_generate(*g); }});
+
+  auto r = std::make_shared<RunArgs>();
+  auto* run = app.add_subcommand("run", "run one scenario in closed loop; per-step log and pictures");
+  run->add_option("FILE", r->file, "CommonRoad scenario")->required();
+  run->add_option("--method", r->method, "method name from scenarios/experiments/methods.yaml")->required();
+  run->add_option("--planner", r->planner, "planner type (sampling|refined), for methods that take one");
+  run->add_option("--perception", r->perception, "perception preset (ideal, occlusion, noise_0.01, noise_0.1, noise_0.2, occlusion_noise_0.2)");
+  run->add_option("--render", r->render, "folder for steps.jsonl, frame_<step>.png and timeseries.png");
+  run->add_option("--methods", r->methods_file, "methods file (default scenarios/experiments/methods.yaml)");
+  run->add_flag("--json", r->json, "print the per-step log as JSON lines, then the outcome");
+  out.push_back({run, [r] { return run_run(*r); }});
+
+  auto e = std::make_shared<EvaluateArgs>();
+  auto* ev = app.add_subcommand("evaluate", "evaluate scenarios x methods; results.csv, summary.json, summary.md");
+  ev->add_option("--scenarios", e->scenarios, "folder of scenarios or a list file")->required();
+  ev->add_option("--method", e->methods, "method name(s), comma separated")->required();
+  ev->add_option("--planner", e->planner, "planner type (sampling|refined), for methods that take one");
+  ev->add_option("--perception", e->perception, "perception preset (default ideal)");
+  ev->add_option("--jobs", e->jobs, "worker processes (default 1)");
+  ev->add_option("--shard", e->shard, "i/n: evaluate the i-th of n disjoint parts");
+  ev->add_option("--out", e->out, "result folder (default out/evaluate)");
+  ev->add_option("--methods", e->methods_file, "methods file (default scenarios/experiments/methods.yaml)");
+  ev->add_flag("--json", e->json, "print summary.json instead of the table");
+  ev->add_flag("--quiet", e->quiet, "no progress bar");
+  out.push_back({ev, [e] { return run_evaluate(*e); }});
+
+  struct MergeArgs {
+    std::vector<std::string> dirs;
+    std::string out;
+    bool json = false;
+  };
+  auto m = std::make_shared<MergeArgs>();
+  auto* mg = app.add_subcommand("merge-results", "combine the result folders of shards");
+  mg->add_option("DIR", m->dirs, "result folders written by uap evaluate --shard")->required();
+  mg->add_option("--out", m->out, "merged result folder")->required();
+  mg->add_flag("--json", m->json, "print summary.json instead of the table");
+  out.push_back({mg, [m] { return run_merge(m->dirs, m->out, m->json); }});
+}
+
+}  // namespace uap::tools

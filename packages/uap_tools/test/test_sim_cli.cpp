@@ -1,0 +1,196 @@
+// `uap generate | run | evaluate | merge-results` end to end through the binary.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out;
+};
+
+CliRun run(const std::string& args, bool with_stderr = true) {
+  const std::string cmd = std::string(UAP_BINARY) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// One generated dataset for the whole file (12 scenarios, every kind).
+class SimCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::temp_directory_path() / ("uap_sim_cli_" + std::to_string(::getpid())));
+    fs::remove_all(*dir_);
+    const CliRun r = run("generate --out " + (*dir_ / "gen").string() + " --count 12 --seed 5 --jobs 2");
+    ASSERT_EQ(r.status, 0) << r.out;
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+  }
+  static fs::path* dir_;
+  static fs::path gen() { return *dir_ / "gen"; }
+  static std::vector<std::string> scenario_files() {
+    std::vector<std::string> f;
+    for (const auto& e : fs::directory_iterator(gen())) {
+      const auto n = e.path().filename().string();
+      if (e.path().extension() == ".xml" && n.find(".solution.") == std::string::npos) f.push_back(e.path().string());
+    }
+    std::sort(f.begin(), f.end());
+    return f;
+  }
+};
+fs::path* SimCli::dir_ = nullptr;
+
+TEST_F(SimCli, GenerateWritesScenariosSolutionsSplitAndManifest) {
+  const auto files = scenario_files();
+  ASSERT_EQ(files.size(), 12u);
+  for (const auto& f : files) {
+    EXPECT_TRUE(fs::exists(fs::path(f).parent_path() / (fs::path(f).stem().string() + ".solution.xml"))) << f;
+  }
+  const auto split = nlohmann::json::parse(slurp(gen() / "split.json"));
+  EXPECT_EQ(split["train"].size() + split["validation"].size() + split["test"].size(), 12u);
+  EXPECT_NE(slurp(gen() / "manifest.csv").find("file,kind,seed,split,attempts,rare_behaviours"), std::string::npos);
+  // The same seed gives the same files.
+  const fs::path again = *dir_ / "again";
+  ASSERT_EQ(run("generate --out " + again.string() + " --count 12 --seed 5").status, 0);
+  for (const auto& f : files) EXPECT_EQ(slurp(f), slurp(again / fs::path(f).filename())) << f;
+}
+
+TEST_F(SimCli, EveryGeneratedFilePassesInfo) {
+  std::string args = "info --json";
+  for (const auto& f : scenario_files()) args += " " + f;
+  const CliRun r = run(args, false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 12u);
+  for (const auto& s : j) {
+    EXPECT_EQ(s["version"], "2020a");
+    EXPECT_TRUE(s["route_found"].get<bool>()) << s["file"];
+    EXPECT_GT(s["dynamic_obstacles"].get<int>(), 0);
+  }
+}
+
+TEST_F(SimCli, EvaluateWitnessIsPerfect) {
+  const fs::path out = *dir_ / "eval";
+  const CliRun r = run("evaluate --scenarios " + gen().string() + " --method witness --jobs 2 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("| witness |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("12/12"), std::string::npos) << "progress bar on stderr: " << r.out;
+  const auto s = nlohmann::json::parse(slurp(out / "summary.json"))["summaries"][0];
+  EXPECT_EQ(s["n"], 12);
+  EXPECT_DOUBLE_EQ(s["sr"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(s["cr"].get<double>(), 0.0);
+  for (const char* k : {"sr_incl_late", "off_road_rate", "timeout_rate", "as_mps", "plan_ms_mean", "plan_ms_p99"}) {
+    EXPECT_TRUE(s.contains(k)) << k;
+  }
+  EXPECT_TRUE(fs::exists(out / "results.csv"));
+  EXPECT_TRUE(fs::exists(out / "summary.md"));
+}
+
+// Drops the timing columns (plan_ms_mean, plan_ms_max) of results.csv.
+std::string without_timing(const std::string& csv) {
+  std::stringstream in(csv), out;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (i != 11 && i != 12) out << f[i] << ',';
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+TEST_F(SimCli, ShardsMergeToTheUnshardedRun) {
+  const fs::path whole = *dir_ / "whole";
+  ASSERT_EQ(run("evaluate --quiet --scenarios " + gen().string() + " --method witness --perception occlusion_noise_0.2 --out " + whole.string()).status, 0);
+  std::string merge = "merge-results";
+  for (int i = 1; i <= 3; ++i) {
+    const fs::path part = *dir_ / ("shard" + std::to_string(i));
+    const CliRun r = run("evaluate --quiet --scenarios " + gen().string() + " --method witness --perception occlusion_noise_0.2 --shard " +
+                      std::to_string(i) + "/3 --out " + part.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    merge += " " + part.string();
+  }
+  const fs::path merged = *dir_ / "merged";
+  const CliRun m = run(merge + " --out " + merged.string());
+  ASSERT_EQ(m.status, 0) << m.out;
+  EXPECT_EQ(without_timing(slurp(merged / "results.csv")), without_timing(slurp(whole / "results.csv")));
+  auto a = nlohmann::json::parse(slurp(merged / "summary.json"))["summaries"][0];
+  auto b = nlohmann::json::parse(slurp(whole / "summary.json"))["summaries"][0];
+  for (auto* j : {&a, &b}) {
+    j->erase("plan_ms_mean");
+    j->erase("plan_ms_p99");
+  }
+  EXPECT_EQ(a, b);
+  // The same shard twice is refused.
+  EXPECT_EQ(run("merge-results " + (*dir_ / "shard1").string() + " " + (*dir_ / "shard1").string() + " --out " +
+                (*dir_ / "bad").string()).status, 2);
+}
+
+TEST_F(SimCli, RunWritesLogFramesAndPlots) {
+  const auto f = scenario_files().front();
+  const fs::path out = *dir_ / "render";
+  const CliRun r = run("run " + f + " --method witness --perception occlusion --render " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("success"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out / "timeseries.png"));
+  EXPECT_TRUE(fs::exists(out / "frame_0000.png"));
+  std::ifstream log(out / "steps.jsonl");
+  int lines = 0;
+  std::string last;
+  for (std::string l; std::getline(log, l); ++lines) {
+    const auto j = nlohmann::json::parse(l);
+    if (!j.contains("outcome")) {
+      for (const char* k : {"step", "x", "y", "v", "plan_ms", "observed", "risk_prediction", "risk_ground_truth"}) EXPECT_TRUE(j.contains(k)) << k;
+    }
+    last = l;
+  }
+  EXPECT_GT(lines, 10);
+  EXPECT_EQ(nlohmann::json::parse(last)["outcome"]["outcome"], "success");
+  const CliRun js = run("run " + f + " --method witness --json", false);
+  ASSERT_EQ(js.status, 0);
+  EXPECT_NE(js.out.find("\"outcome\":\"success\""), std::string::npos);
+}
+
+TEST_F(SimCli, BadInputExitsTwo) {
+  const auto f = scenario_files().front();
+  EXPECT_EQ(run("run " + f + " --method nosuchmethod").status, 2);
+  EXPECT_EQ(run("run " + f + " --method witness --perception fog").status, 2);
+  EXPECT_EQ(run("run /nonexistent.xml --method witness").status, 2);
+  EXPECT_EQ(run("evaluate --scenarios /nonexistent --method witness").status, 2);
+  EXPECT_EQ(run("evaluate --scenarios " + gen().string() + " --method witness --shard 4/3").status, 2);
+  EXPECT_EQ(run("generate --out " + (*dir_ / "x").string()).status, 2) << "--count is required";
+  EXPECT_EQ(run("generate --out " + (*dir_ / "x").string() + " --count 2 --kinds roundabout").status, 2);
+  // The witness needs a solution file: a hand-built sample has none -> outcome error, exit 1.
+  const std::string sample = std::string(UAP_REPO_ROOT) + "/scenarios/samples/ZAM_UAPSample-1_1_T-1.xml";
+  if (fs::exists(sample)) EXPECT_EQ(run("run " + sample + " --method witness").status, 2);
+}
+
+}  // namespace
