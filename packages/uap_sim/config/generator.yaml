@@ -4,6 +4,7 @@ generator:
   # --- time and goal: the goal is set from where the witness ego is at a random step k_g
   goal_step_min: 50               # earliest k_g [step, 0.1 s]
   goal_step_max: 90               # latest k_g [step]
+  junction_goal_step_max: 120     # latest at junctions, where the goal lies past the junction box [step]
   goal_window_before_steps: 15    # goal time interval = [k_g - before, k_g + after] [step]
   goal_window_after_steps: 15     # [step]
   recorded_extra_steps: 25        # traffic recorded this long after the interval (>= 20: timeout = end + 2 s) [step]
@@ -72,3 +73,4 @@ generator:
   stop_and_go_stop_s: 3.0         # stop-and-go: two stops of this length, 5 s apart [s]
   # --- generation
   max_attempts: 40                # retries (derived seeds) until the traffic passes the checks [-]
+  keep_radius_m: 90.0             # write only vehicles that come this close to the witness; 0 = all [m]

@@ -18,8 +18,13 @@ std::filesystem::path default_config_path(const std::string& name) {
     std::error_code ec;
     if (std::filesystem::is_regular_file(p, ec)) return p;
   }
-  std::string msg = "uap_sim: config file " + name + " not found; tried:";
-  for (const auto& p : tried) msg += " " + p.string();
+  std::string msg = "uap_sim: config file ";
+  msg += name;
+  msg += " not found; tried:";
+  for (const auto& p : tried) {
+    msg += ' ';
+    msg += p.string();
+  }
   throw std::runtime_error(msg);
 }
 

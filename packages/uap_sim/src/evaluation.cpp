@@ -102,6 +102,33 @@ std::string progress_line(int done, int total, double elapsed_s, int width) {
   return bar + buf;
 }
 
+ProgressBar::ProgressBar(std::ostream* out, int total, std::string label, bool interactive)
+    : out_(out), total_(total), label_(std::move(label)), interactive_(interactive), t0_(std::chrono::steady_clock::now()) {}
+
+ProgressBar::ProgressBar(std::ostream* out, int total, std::string label)
+    : ProgressBar(out, total, std::move(label), ::isatty(STDERR_FILENO) != 0) {}
+
+void ProgressBar::update(int done) {
+  if (out_ == nullptr || finished_) return;
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  if (interactive_) {
+    *out_ << "\r" << label_ << ' ' << progress_line(done, total_, el) << std::flush;
+    return;
+  }
+  const int decile = total_ > 0 ? done * 10 / total_ : 10;
+  if (decile == last_decile_) return;
+  last_decile_ = decile;
+  *out_ << label_ << ' ' << progress_line(done, total_, el) << '\n' << std::flush;
+}
+
+void ProgressBar::finish() {
+  if (out_ == nullptr || finished_) return;
+  finished_ = true;
+  if (interactive_) *out_ << '\n' << std::flush;
+}
+
+ProgressBar::~ProgressBar() { finish(); }
+
 ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, const std::string& planner,
                             const PerceptionConfig& perception, std::vector<StepTime>* steps, SimulationResult* full,
                             const StepObserver& observer) {
@@ -166,11 +193,8 @@ EvaluationOutput evaluate(const EvaluationRequest& req, std::ostream& progress_o
     for (std::size_t m = 0; m < methods.size(); ++m) tasks.push_back({s, m});
   }
   const int total = static_cast<int>(tasks.size());
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  auto show = [&](int done) {
-    if (req.progress) progress_out << "\r" << progress_line(done, total, elapsed()) << std::flush;
-  };
+  ProgressBar bar(req.progress ? &progress_out : nullptr, total, "evaluate");
+  auto show = [&](int done) { bar.update(done); };
 
   EvaluationOutput out;
   const int jobs = std::max(1, std::min(req.jobs, total));
@@ -254,7 +278,7 @@ EvaluationOutput evaluate(const EvaluationRequest& req, std::ostream& progress_o
     std::error_code ec;
     fs::remove_all(tmp, ec);
   }
-  if (req.progress) progress_out << "\n";
+  bar.finish();
   sort_results(out.results);
   sort_steps(out.steps);
   return out;

@@ -88,6 +88,8 @@ struct Junction {
   std::vector<int> turn;        ///< per route: -1 right, 0 straight, 1 left, 2 outgoing only
   std::vector<int> arm;         ///< per route: the arm it comes from
   std::map<int, std::vector<int>> conflicts;  ///< connector lanelet -> conflicting connector lanelets
+  Vec2 centre = Vec2::Zero();   ///< centre of the junction box (world)
+  double half_size = 0.0;       ///< half side of the junction box
 };
 
 /// Result of building a road: lanelets plus the family-specific description.

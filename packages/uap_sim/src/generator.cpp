@@ -1,6 +1,7 @@
 // Scenario generation: road + traffic + witness -> validated CommonRoad scenario and solution;
 // datasets with a 3:1:1 split and a manifest of rare behaviours.
 #include "uap_sim/generator.hpp"
+#include "uap_sim/evaluation.hpp"
 
 #include "gen_internal.hpp"
 #include "parallel.hpp"
@@ -12,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <numbers>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -127,6 +129,8 @@ std::vector<Field> fields(GeneratorConfig& c) {
       {"cut_in_min_gap_m", &c.cut_in_min_gap_m, nullptr},
       {"stop_and_go_stop_s", &c.stop_and_go_stop_s, nullptr},
       {"max_attempts", nullptr, &c.max_attempts},
+      {"junction_goal_step_max", nullptr, &c.junction_goal_step_max},
+      {"keep_radius_m", &c.keep_radius_m, nullptr},
   };
 }
 
@@ -217,8 +221,10 @@ GeneratorConfig load_generator_config(const std::filesystem::path& file) {
       throw std::runtime_error(file.string() + ": generator: key '" + key + "': " + e.what());
     }
   }
-  if (c.goal_step_min < c.goal_window_before_steps + 1 || c.goal_step_max < c.goal_step_min || c.max_attempts < 1) {
-    throw std::runtime_error(file.string() + ": generator: need goal_window_before_steps < goal_step_min <= goal_step_max, max_attempts >= 1");
+  if (c.goal_step_min < c.goal_window_before_steps + 1 || c.goal_step_max < c.goal_step_min ||
+      c.junction_goal_step_max < c.goal_step_min || c.max_attempts < 1 ||
+      !(c.keep_radius_m >= 0.0)) {
+    throw std::runtime_error(file.string() + ": generator: need goal_window_before_steps < goal_step_min <= goal_step_max and junction_goal_step_max, max_attempts >= 1, keep_radius_m >= 0");
   }
   return c;
 }
@@ -237,7 +243,9 @@ std::string generated_benchmark_id(ScenarioKind kind, int index) {
 GeneratedScenario generate_scenario(ScenarioKind kind, std::uint64_t seed, const std::string& benchmark_id,
                                     const GeneratorConfig& c) {
   std::string last_reason = "no attempt";
-  const int max_steps = c.goal_step_max + c.goal_window_after_steps + c.recorded_extra_steps + 1;
+  const bool junction = kind == ScenarioKind::intersection || kind == ScenarioKind::tjunction;
+  const int goal_step_max = junction ? c.junction_goal_step_max : c.goal_step_max;
+  const int max_steps = goal_step_max + c.goal_window_after_steps + c.recorded_extra_steps + 1;
   for (int attempt = 0; attempt < c.max_attempts; ++attempt) {
     Rng rng(gen::mix_seed(seed, static_cast<std::uint64_t>(attempt)));
     gen::Road road = kind == ScenarioKind::highway   ? gen::build_highway(c, rng)
@@ -249,12 +257,35 @@ GeneratedScenario generate_scenario(ScenarioKind kind, std::uint64_t seed, const
       continue;
     }
     const Track& w = tr.tracks[static_cast<std::size_t>(tr.witness)];
-    const int hi = std::min(c.goal_step_max, w.last_step() - 5);
+    const int hi = std::min(goal_step_max, w.last_step() - 5);
     if (hi < c.goal_step_min) {
       last_reason = "the witness leaves the map too early";
       continue;
     }
-    const int kg = rng.integer(c.goal_step_min, hi);
+    int lo = c.goal_step_min;
+    if (road.is_junction) {
+      // The goal lies on the exit arm, after the witness crossed the junction box, so reaching it
+      // means crossing (not stopping at the stop line).
+      // Inside the box's circumcircle, then out of it by half a car: true for every turn (a right
+      // turn never comes closer to the centre than the box's half side).
+      const double inside = road.junction.half_size * std::numbers::sqrt2;
+      const double outside = inside + 0.5 * w.length;
+      int entered = -1, exited = -1;
+      for (int k = w.spawn_step; k <= w.last_step() && exited < 0; ++k) {
+        const double d = (w.pos[static_cast<std::size_t>(k - w.spawn_step)] - road.junction.centre).norm();
+        if (entered < 0 && d < inside) entered = k;
+        if (entered >= 0 && d > outside) exited = k;
+      }
+      if (exited < 0 || exited + 3 > hi) {
+        if (std::getenv("UAP_GEN_DEBUG") != nullptr) {
+          std::fprintf(stderr, "attempt %d: witness entered %d exited %d hi %d last %d\n", attempt, entered, exited, hi, w.last_step());
+        }
+        last_reason = "the witness does not cross the junction in time";
+        continue;
+      }
+      lo = std::max(lo, exited + 3);
+    }
+    const int kg = rng.integer(lo, hi);
     const int steps = std::min(max_steps, kg + c.goal_window_after_steps + c.recorded_extra_steps + 1);
     // Drop what lies past the recording.
     for (Track& t : tr.tracks) {
@@ -291,8 +322,18 @@ GeneratedScenario generate_scenario(ScenarioKind kind, std::uint64_t seed, const
         for (auto& p : *b) p = Vec2(round_to(p.x(), 1e-3), round_to(p.y(), 1e-3));
       }
     }
+    const auto near_witness = [&](const Track& t) {
+      if (c.keep_radius_m <= 0.0) return true;
+      const double r2 = c.keep_radius_m * c.keep_radius_m;
+      for (std::size_t i = 0; i < t.pos.size(); ++i) {
+        const int k = t.spawn_step + static_cast<int>(i);
+        if (!w.alive_at(k)) continue;
+        if ((t.pos[i] - w.pos[static_cast<std::size_t>(k - w.spawn_step)]).squaredNorm() <= r2) return true;
+      }
+      return false;
+    };
     for (const Track& t : tr.tracks) {
-      if (t.witness || t.pos.size() < 2) continue;
+      if (t.witness || t.pos.size() < 2 || !near_witness(t)) continue;
       scenario::Obstacle o;
       o.id = t.id;
       o.role = scenario::ObstacleRole::dynamic_obstacle;
@@ -375,7 +416,7 @@ std::vector<DatasetEntry> generate_dataset(const DatasetRequest& req, std::ostre
   const std::vector<ScenarioKind> kinds = req.kinds.empty() ? parse_kinds("") : req.kinds;
   std::filesystem::create_directories(req.out);
   const auto splits = dataset_splits(req.count, req.seed);
-  const auto t0 = std::chrono::steady_clock::now();
+  ProgressBar bar(progress, req.count, "generate");
   const auto lines = detail::parallel_map(
       req.count, req.jobs,
       [&](int i) {
@@ -391,21 +432,8 @@ std::vector<DatasetEntry> generate_dataset(const DatasetRequest& req, std::ostre
         for (const auto& r : g.rare) rare += (rare.empty() ? "" : ";") + std::to_string(r.obstacle_id) + ":" + r.behaviour + ":" + std::to_string(r.step);
         return id + ".xml," + std::string(to_string(kind)) + "," + std::to_string(seed) + "," + std::to_string(g.attempts) + "," + rare;
       },
-      [&](int done) {
-        if (progress != nullptr) {
-          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          const double f = static_cast<double>(done) / req.count;
-          char buf[128];
-          std::snprintf(buf, sizeof buf, "\rgenerate %d/%d %3.0f%% elapsed %.0fs", done, req.count, 100 * f, el);
-          *progress << buf;
-          if (done > 0 && done < req.count) {
-            std::snprintf(buf, sizeof buf, " ETA %.0fs  ", el / done * (req.count - done));
-            *progress << buf;
-          }
-          *progress << std::flush;
-        }
-      });
-  if (progress != nullptr) *progress << "\n";
+      [&](int done) { bar.update(done); });
+  bar.finish();
   std::vector<DatasetEntry> entries;
   std::ostringstream manifest;
   manifest << "file,kind,seed,split,attempts,rare_behaviours\n";

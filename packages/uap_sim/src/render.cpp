@@ -40,7 +40,11 @@ void text(const Ctx& cr, double x, double y, const std::string& s, double size) 
 }
 
 void save_png(const Cairo::RefPtr<Cairo::ImageSurface>& surface, const std::filesystem::path& file) {
-  const auto tmp = file.parent_path() / ("." + file.filename().string() + ".tmp" + std::to_string(::getpid()));
+  std::string tmp_name = file.filename().string();
+  tmp_name.insert(tmp_name.begin(), '.');
+  tmp_name += ".tmp";
+  tmp_name += std::to_string(::getpid());
+  const auto tmp = file.parent_path() / tmp_name;
   try {
     surface->write_to_png(tmp.string());
   } catch (const std::exception& e) {

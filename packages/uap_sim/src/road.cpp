@@ -353,6 +353,8 @@ Road build_junction(const GeneratorConfig& c, Rng& rng, bool four_way) {
   F.c = std::cos(rot);
   F.s = std::sin(rot);
   F.t = Vec2(rng.uniform(-50, 50), rng.uniform(-50, 50));
+  J.centre = F(Vec2::Zero());
+  J.half_size = h;
   std::vector<double> angles = four_way ? std::vector<double>{0.0, 0.5 * std::numbers::pi, std::numbers::pi, 1.5 * std::numbers::pi}
                                         : std::vector<double>{0.0, std::numbers::pi, 1.5 * std::numbers::pi};
   const int arms = static_cast<int>(angles.size());

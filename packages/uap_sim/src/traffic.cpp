@@ -4,6 +4,8 @@
 #include "gen_internal.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <set>
@@ -515,6 +517,15 @@ class Sim {
     return true;
   }
 
+  bool conflicts_with_any(int connector, const std::vector<int>& others) const {
+    const auto it = road_.junction.conflicts.find(connector);
+    if (it == road_.junction.conflicts.end()) return false;
+    for (const int o : others) {
+      if (std::find(it->second.begin(), it->second.end(), o) != it->second.end()) return true;
+    }
+    return false;
+  }
+
   void step_junction(int k) {
     // Requests, closest to its stop line first; only the first vehicle of a lane may ask.
     std::vector<std::pair<double, int>> order;
@@ -523,12 +534,15 @@ class Sim {
       const Route& r = road_.junction.routes[static_cast<std::size_t>(v.route)];
       if (!v.alive || v.holds || r.connector < 0 || v.s + 0.5 * v.len > r.stop_s + 0.05) continue;
       const double dist = r.stop_s - (v.s + 0.5 * v.len);
-      if (dist < c_.junction_request_distance_m) order.emplace_back(dist, static_cast<int>(i));
+      // The witness asks first: its scenario's goal lies past the junction (see generate_scenario).
+      if (dist < c_.junction_request_distance_m) order.emplace_back(v.witness ? dist - 1e6 : dist, static_cast<int>(i));
     }
     std::sort(order.begin(), order.end());
-    for (const auto& [dist, i] : order) {
+    std::vector<int> waiting;  // connectors of the vehicles at their stop lines that could not go
+    for (const auto& [key, i] : order) {
       Veh& v = veh_[static_cast<std::size_t>(i)];
       const Route& r = road_.junction.routes[static_cast<std::size_t>(v.route)];
+      const double dist = v.witness ? key + 1e6 : key;
       const Leader L = junction_leader(i);
       if (L.found && L.gap < dist + 0.5) {
         // Someone is between this vehicle and the stop line: not first in the lane.
@@ -536,9 +550,15 @@ class Sim {
         const Route& ro = road_.junction.routes[static_cast<std::size_t>(o.route)];
         if (!(o.holds || o.s - 0.5 * o.len > ro.stop_s)) continue;
       }
-      if (can_acquire(r.connector)) {
+      // Fairness: a vehicle waiting at its stop line reserves its connector, so a stream on a
+      // conflicting connector cannot starve it (followers that can still stop comfortably wait).
+      const bool can_stop = dist > v.v * v.v / (2.0 * c_.idm_comfort_decel_mps2) + 1.0;
+      const bool blocked_by_waiting = can_stop && conflicts_with_any(r.connector, waiting);
+      if (!blocked_by_waiting && can_acquire(r.connector)) {
         v.holds = true;
         holders_[r.connector].insert(i);
+      } else if (dist < 3.0) {
+        waiting.push_back(r.connector);
       }
     }
     for (std::size_t i = 0; i < veh_.size(); ++i) {

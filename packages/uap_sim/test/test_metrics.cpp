@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 
 namespace {
 
@@ -107,6 +109,28 @@ TEST(Progress, LineHasCountsAndEta) {
   const auto l = sim::progress_line(10, 40, 5.0);
   EXPECT_NE(l.find("10/40"), std::string::npos);
   EXPECT_NE(l.find("ETA 15s"), std::string::npos);
+}
+
+TEST(Progress, LogModePrintsOneLinePerTenthAndNoCarriageReturn) {
+  std::ostringstream out;
+  {
+    sim::ProgressBar bar(&out, 200, "work", false);
+    for (int i = 0; i <= 200; ++i) bar.update(i);
+  }
+  const std::string s = out.str();
+  EXPECT_EQ(s.find('\r'), std::string::npos);
+  EXPECT_EQ(std::count(s.begin(), s.end(), '\n'), 11);  // 0 %, 10 %, ..., 100 %
+  EXPECT_NE(s.find("work [##############################] 200/200"), std::string::npos);
+}
+
+TEST(Progress, TerminalModeRedrawsInPlace) {
+  std::ostringstream out;
+  sim::ProgressBar bar(&out, 3, "work", true);
+  for (int i = 0; i <= 3; ++i) bar.update(i);
+  bar.finish();
+  const std::string s = out.str();
+  EXPECT_EQ(std::count(s.begin(), s.end(), '\r'), 4);
+  EXPECT_EQ(std::count(s.begin(), s.end(), '\n'), 1);
 }
 
 TEST(Seeds, ScenarioSeedDependsOnTheIdOnly) {

@@ -30,6 +30,8 @@ struct GeneratorConfig {
   // time and goal
   int goal_step_min = 50;               ///< earliest step the witness's goal is taken at
   int goal_step_max = 90;               ///< latest
+  int junction_goal_step_max = 120;     ///< latest at intersections / T-junctions, where the goal lies
+                                        ///< past the junction and the witness may have to yield first
   int goal_window_before_steps = 15;    ///< goal time interval starts this many steps before
   int goal_window_after_steps = 15;     ///< ... and ends this many steps after
   int recorded_extra_steps = 25;        ///< traffic recorded this long after the goal interval
@@ -98,6 +100,9 @@ struct GeneratorConfig {
   double stop_and_go_stop_s = 3.0;
   // generation
   int max_attempts = 40;
+  /// Only vehicles that come this close to the witness (centre distance, at some recorded step) are
+  /// written; 0 writes every vehicle. Far vehicles never interact with the ego and only grow the files.
+  double keep_radius_m = 90.0;
 };
 
 /// Reads a generator YAML file (config/generator.yaml format). Unknown keys are an error.
