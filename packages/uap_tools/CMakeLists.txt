@@ -12,6 +12,7 @@ endif()
 find_package(uap_core REQUIRED)
 find_package(uap_scenario REQUIRED)
 find_package(uap_sim REQUIRED)
+find_package(uap_risk REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -21,13 +22,14 @@ pkg_check_modules(CAIROMM REQUIRED IMPORTED_TARGET cairomm-1.16)
 add_library(uap_cli STATIC
   src/cmd_scenario.cpp
   src/cmd_sim.cpp
+  src/cmd_risk.cpp
   src/info.cpp
   src/render.cpp
   src/samples.cpp
 )
 target_include_directories(uap_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(uap_cli PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
-target_link_libraries(uap_cli PUBLIC uap_sim::uap_sim uap_scenario::uap_scenario uap_core::uap_core
+target_link_libraries(uap_cli PUBLIC uap_sim::uap_sim uap_risk::uap_risk uap_scenario::uap_scenario uap_core::uap_core
   nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE PkgConfig::CAIROMM)
 
 add_executable(uap src/main.cpp)
@@ -43,7 +45,7 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   get_filename_component(UAP_REPO_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
-  foreach(t test_cli test_samples test_sim_cli)
+  foreach(t test_cli test_samples test_sim_cli test_risk_cli)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE uap_cli GTest::gtest_main)
     target_compile_definitions(${t} PRIVATE

@@ -9,6 +9,7 @@
   <depend>uap_core</depend>
   <depend>uap_scenario</depend>
   <depend>uap_sim</depend>
+  <depend>uap_risk</depend>
   <depend>cli11</depend>
   <depend>nlohmann-json</depend>
   <depend>cairomm</depend>

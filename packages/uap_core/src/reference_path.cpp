@@ -28,7 +28,7 @@ namespace {
 
 constexpr double kDomainTol = 1e-6;   // [m] how far before the start / after the end still projects
 constexpr double kFoldMargin = 1e-6;  // 1 - kappa d must stay above this
-constexpr int kLocalWindow = 3;       // segments either side of the hint
+constexpr int kLocalWindow = 1;       // segments either side of the hint (the descent below widens it)
 
 /// (cos, sin) of base + delta from the cached (cos, sin) of base: a short Taylor series for the
 /// small in-segment turn (error < 1e-14 for |delta| <= 0.25), the library otherwise. Every

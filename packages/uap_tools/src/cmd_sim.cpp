@@ -122,8 +122,10 @@ int run_run(const RunArgs& a) {
     return kBadInput;
   }
   sim::SimulationResult full;
-  const sim::ScenarioResult r = sim::evaluate_one(a.file, method, a.planner, perception, nullptr, &full);
-  if (r.outcome == "error") {
+  const sim::RunRenderOptions defaults;
+  const sim::ScenarioResult r = sim::evaluate_one(a.file, method, a.planner, perception, nullptr, &full, {},
+                                                  a.render.empty() ? 0 : defaults.frame_every_steps);
+  if (r.outcome == "error" || r.outcome == "skipped") {
     std::cerr << "uap run: " << r.error << "\n";
     return kBadInput;
   }
@@ -215,6 +217,8 @@ int run_evaluate(const EvaluateArgs& a) {
       if (r.outcome == "error") {
         ++errors;
         std::cerr << "uap evaluate: " << r.file << " (" << r.method << "): " << r.error << "\n";
+      } else if (r.outcome == "skipped") {
+        std::cerr << "uap evaluate: skipped " << r.file << " (" << r.method << "): " << r.error << "\n";
       }
     }
     return errors == 0 ? kOk : kFailed;

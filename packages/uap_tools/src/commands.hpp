@@ -23,4 +23,7 @@ void add_scenario_commands(CLI::App& app, std::vector<Command>& out);
 /// `generate`, `run`, `evaluate`, `merge-results` (simulation commands, uap_sim).
 void add_sim_commands(CLI::App& app, std::vector<Command>& out);
 
+/// `risk` (every uap_risk model on one JSON case).
+void add_risk_commands(CLI::App& app, std::vector<Command>& out);
+
 }  // namespace uap::tools

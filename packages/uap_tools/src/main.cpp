@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   std::vector<Command> commands;
   add_scenario_commands(app, commands);
   add_sim_commands(app, commands);
+  add_risk_commands(app, commands);
 
   try {
     app.parse(argc, argv);

@@ -36,7 +36,7 @@ struct PlanningContext {
   const ReferencePath* reference = nullptr;  ///< the route's centre line (required)
   const DrivableArea* drivable = nullptr;    ///< for the road-boundary check (required)
   const PredictionSet* predictions = nullptr;
-  const RiskModel* risk = nullptr;
+  RiskModel* risk = nullptr;  ///< the planner prepare()s it once per cycle
   PlanningGoal goal;
 };
 

@@ -42,6 +42,9 @@ class RiskModel {
   virtual void prepare(const PredictionSet& predictions, const VehicleParameters& ego) = 0;
   /// C_r of one candidate against the prepared predictions (throws std::logic_error when not prepared).
   [[nodiscard]] virtual double total(const Trajectory& trajectory) const = 0;
+  /// Algorithm 2's preliminary check of one candidate against the prepared predictions (the hot-path
+  /// form of the three-argument overload; throws std::logic_error when not prepared).
+  [[nodiscard]] virtual PreliminaryCheckResult preliminary_check(const Trajectory& trajectory) const = 0;
   /// Risk C_r of the ego trajectory (ego footprint from `ego`) against the predictions.
   [[nodiscard]] virtual RiskResult evaluate(const Trajectory& trajectory, const VehicleParameters& ego,
                                             const PredictionSet& predictions) const = 0;
