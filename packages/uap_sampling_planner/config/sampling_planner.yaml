@@ -1,0 +1,44 @@
+# Default parameters of the sampling planner (uap_sampling_planner). Every key is optional; the
+# values below are the built-in defaults. Units are in the key names (README "Parameters").
+sampling_planner:
+  sampling:
+    horizon_s: 3.0                  # candidate duration = planning horizon [s]
+    dt_s: 0.1                       # step of the planned trajectories [s]; horizon_s must be a multiple
+    lateral_offsets: 15             # lateral end offsets, evenly spaced in [lateral_min_m, lateral_max_m]
+    lateral_min_m: -3.5             # right-most end offset from the reference path [m]
+    lateral_max_m: 3.5              # left-most end offset [m]
+    velocity_samples: 14            # end velocities evenly spaced in [v_min, v_max]
+    include_current_speed: true     # plus the current speed as one more end velocity
+    velocity_range_accel_mps2: 0.0  # a_max of v_min = max(0.01, v - a T), v_max = min(v + a/2 T, v_limit); 0 = vehicle a_max
+    low_speed_threshold_mps: 3.0    # below it the lateral profile is planned over s, d(s)
+  emergency:
+    enabled: true                   # add the emergency set (braking + accelerating)
+    lateral_targets: 8              # lateral targets per set, around the current offset
+    lateral_step_m: 0.5             # spacing of those targets [m]
+    deceleration_mps2: 0.0          # braking deceleration [m/s^2]; 0 = vehicle a_max
+  feasibility:
+    max_speed_mps: 0.0              # speed limit [m/s]; 0 = vehicle v_max
+    max_lateral_acceleration_mps2: 10.0  # |kappa| v^2 limit [m/s^2]; <= 0 disables
+    max_yaw_rate_radps: 0.0         # absolute yaw-rate cap [rad/s]; <= 0 disables (kappa_max v always applies)
+    acceleration_tolerance_mps2: 0.05  # slack on the acceleration limits [m/s^2]
+    curvature_tolerance_pm: 1.0e-6  # slack on the curvature limit [1/m]
+    yaw_rate_tolerance_radps: 0.01  # slack on the yaw-rate limit [rad/s]
+    speed_tolerance_mps: 0.001      # slack on 0 <= v <= v_max [m/s]
+  checks:
+    road_boundary: true             # footprint inside the drivable area at every planned step
+    boundary_group_steps: 8         # run of steps tested first by one box enclosing a family of candidates, halved on failure (1 = per step)
+    preliminary_collision: true     # Algorithm 2's check through RiskModel::preliminary_check
+  cost:
+    k_risk: 50.0                    # k_r, weight of C_r (RiskModel::total) [1]
+    k_boundary: 50.0                # k_b, weight of C_b (boundary injury probability) [1]
+    k_target: 1.0                   # k_t, weight of C_t [1/(m/s)]
+    k_global_path: 0.5              # k_g, weight of C_g (mean |d|) [1/m]
+    boundary_harm_c: -4.591         # ignore-angle logistic intercept [1]
+    boundary_harm_k: 0.185          # ignore-angle logistic slope [1/(m/s)]
+    target_max_speed_mps: 30.0      # cap of the speed needed to reach the goal [m/s]
+    no_goal_speed_mps: 13.9         # desired speed without a goal time window [m/s]
+  selection:
+    min_passing_tier: collision_check_failed  # worst tier the normal selection may pick (valid | collision_check_failed | off_road)
+    emergency_in_primary: false     # let emergency candidates compete by cost with the primary ones
+  output:
+    candidates: true                # copy every candidate into PlanResult::candidates

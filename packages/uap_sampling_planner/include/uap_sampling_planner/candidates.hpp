@@ -1,0 +1,116 @@
+// Frenet-lattice candidate generation: primary candidates (lateral quintic x longitudinal quartic)
+// and emergency candidates (maximum braking / maximum acceleration), written into preallocated
+// trajectories through ReferencePath::to_cartesian.
+#pragma once
+
+#include "uap_sampling_planner/config.hpp"
+#include "uap_sampling_planner/feasibility.hpp"
+#include "uap_sampling_planner/polynomial.hpp"
+
+#include "uap_core/planner.hpp"
+#include "uap_core/reference_path.hpp"
+
+#include <vector>
+
+namespace uap::planning {
+
+enum class CandidateKind { primary, emergency_brake, emergency_accelerate };
+[[nodiscard]] std::string_view to_string(CandidateKind k);
+
+/// What the planner knows of one candidate beyond core::Candidate.
+struct CandidateInfo {
+  CandidateKind kind = CandidateKind::primary;
+  double lateral_target_m = 0.0;  ///< end offset d
+  double end_speed_mps = 0.0;     ///< end velocity of the longitudinal profile
+  bool low_speed = false;         ///< lateral profile planned over s
+  Rejection rejection = Rejection::none;
+  int off_road_step = -1;             ///< first step whose footprint leaves the road, -1 when none
+  double mean_abs_offset_m = 0.0;     ///< C_g: mean |d| over the planned steps
+  int collision_obstacle_id = -1;     ///< obstacle that failed the preliminary check
+};
+
+/// Start of the candidates in the Frenet frame, with lateral derivatives over t and over s.
+struct FrenetStart {
+  double s = 0.0, s_dot = 0.0, s_ddot = 0.0;
+  double d = 0.0, d_prime = 0.0, d_pprime = 0.0;  ///< over s
+  double d_dot = 0.0, d_ddot = 0.0;               ///< over t
+  [[nodiscard]] static FrenetStart from(const core::FrenetState& f);
+};
+
+/// End velocities of the primary candidates (facts file "Sampling planner"):
+/// v_max = min(v + a/2 T, v_limit), v_min = max(0.01, v - a T), widened to cover the goal
+/// velocity interval, `velocity_samples` evenly spaced values in [v_min, v_max], plus the current
+/// speed (clamped to [0, v_limit]) when configured. Writes into `out` (cleared first).
+void end_velocities(double v0_mps, const core::PlanningGoal& goal, double v_limit_mps, double a_max_mps2,
+                    const SamplingConfig& config, std::vector<double>& out);
+
+/// The reference frame at one arc length: position, unit tangent, heading, curvature and its
+/// derivative. Past either end of the path the frame continues straight along the end heading
+/// (curvature 0), so candidates that run beyond a short route stay defined.
+struct PathFrame {
+  core::Vec2 p = core::Vec2::Zero();
+  core::Vec2 t = core::Vec2::UnitX();
+  double theta = 0.0;
+  double kappa = 0.0;
+  double dkappa = 0.0;
+};
+[[nodiscard]] PathFrame path_frame(const core::ReferencePath& reference, double s);
+
+/// Frenet state -> Cartesian state in the frame `f` at f's arc length (the same formulas as
+/// ReferencePath::to_cartesian, with the frame looked up once and shared by every candidate that
+/// passes this arc length). Returns false where the frame folds (1 - kappa d <= 1e-6). `heading`,
+/// when given, receives (cos yaw, sin yaw) without further trigonometry.
+[[nodiscard]] bool frenet_to_cartesian(const PathFrame& f, const core::FrenetState& fs, double t_s, core::State& out,
+                                       core::Vec2* heading = nullptr);
+
+/// Generates every candidate of one cycle into caller-owned buffers that keep their capacity
+/// across cycles (no allocation per candidate after the first cycle). Candidates sharing a
+/// longitudinal profile (one end velocity, or one emergency set) share its reference frames, so
+/// the path is looked up once per profile and step rather than once per candidate and step.
+class CandidateGenerator {
+ public:
+  explicit CandidateGenerator(const SamplingPlannerConfig& config);
+
+  /// Fills `candidates` / `info` (resized to primary + emergency count) from the current state
+  /// `ego` (states[0] of every candidate) and its Frenet start. Primary candidate i * V + j has
+  /// lateral target i and end velocity j (V end velocities); the emergency ones follow (braking,
+  /// then accelerating). With `limits`, each step is checked for feasibility as it is converted and
+  /// a candidate stops at its first infeasible step (info.rejection set; the remaining states hold
+  /// the last feasible position at standstill), which saves the conversions nobody will execute.
+  /// With `headings`, the unit heading vector of every state goes there (candidate c's step k at
+  /// c * (horizon_steps + 1) + k), for the road-boundary check.
+  void generate(const core::ReferencePath& reference, const FrenetStart& start, const core::State& ego,
+                const core::VehicleParameters& vehicle, const core::PlanningGoal& goal,
+                std::vector<core::Candidate>& candidates, std::vector<CandidateInfo>& info,
+                const FeasibilityLimits* limits = nullptr, std::vector<core::Vec2>* headings = nullptr);
+
+  [[nodiscard]] const std::vector<double>& lateral_targets() const { return lateral_; }
+  [[nodiscard]] const std::vector<double>& last_end_velocities() const { return velocities_; }
+
+ private:
+  struct Longitudinal {
+    double s, s_dot, s_ddot;
+  };
+  /// Velocity keeping: quartic s(t) to (v_end, 0) over the horizon, into lon_.
+  void primary_profile(const FrenetStart& start, double v_end_mps);
+  /// Constant deceleration to standstill (brake) or acceleration at the switching-speed limit up
+  /// to v_limit (accelerate), into lon_.
+  void emergency_profile(const FrenetStart& start, const core::VehicleParameters& vehicle, CandidateKind kind,
+                         double v_limit_mps);
+  /// Looks up the reference frame at every step of lon_ into frames_.
+  void fill_frames(const core::ReferencePath& reference);
+  /// One candidate on the current lon_ / frames_: lateral quintic to (d_target, 0, 0) over t, or
+  /// over the profile's travelled distance when `lateral_over_s`.
+  void lateral(const FrenetStart& start, const core::State& ego, double d_target_m, bool lateral_over_s,
+               core::Candidate& out, CandidateInfo& info, core::Vec2* headings) const;
+
+  SamplingPlannerConfig config_;
+  const FeasibilityLimits* limits_ = nullptr;  // set during generate()
+  int steps_ = 0;
+  std::vector<double> lateral_;
+  std::vector<double> velocities_;
+  std::vector<Longitudinal> lon_;  // scratch: one longitudinal profile, steps + 1 entries
+  std::vector<PathFrame> frames_;  // scratch: the reference frame at each step of lon_
+};
+
+}  // namespace uap::planning

@@ -1,0 +1,66 @@
+// SamplingPlanner: the Frenet-lattice planner of the paper (Algorithm 2) behind
+// core::TrajectoryPlanner: candidates -> checks (tiers) -> cost (eq. 4) -> tiered selection.
+#pragma once
+
+#include "uap_sampling_planner/candidates.hpp"
+#include "uap_sampling_planner/config.hpp"
+#include "uap_sampling_planner/feasibility.hpp"
+
+#include "uap_core/planner.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace uap::planning {
+
+/// What the last plan() found beyond core::PlanResult (index-aligned with its candidates).
+struct SamplingPlanDetails {
+  RejectionCounts rejections;           ///< first failing check per candidate (`none` = valid)
+  std::vector<CandidateInfo> info;      ///< per candidate
+  int selected = -1;                    ///< index of the chosen candidate, -1 when none (failed)
+  int primary_count = 0;                ///< candidates [0, primary_count) are primary, the rest emergency
+  double desired_speed_mps = 0.0;       ///< the speed C_t compares against
+  bool low_speed = false;               ///< the lateral profiles were planned over s
+};
+
+class SamplingPlanner final : public core::TrajectoryPlanner {
+ public:
+  /// Throws std::invalid_argument when the config does not validate.
+  explicit SamplingPlanner(SamplingPlannerConfig config = {});
+
+  [[nodiscard]] std::string_view name() const override { return "sampling"; }
+  /// Always returns a trajectory of horizon_steps + 1 states (states[0] = context.ego). Throws
+  /// std::invalid_argument when context.reference is null; a null drivable area skips the
+  /// road-boundary check, a null risk / predictions gives C_r = 0 and no preliminary check.
+  /// context.risk is prepare()d here once per call (see README "Limitations").
+  [[nodiscard]] core::PlanResult plan(const core::PlanningContext& context) override;
+
+  [[nodiscard]] const SamplingPlanDetails& last_details() const { return details_; }
+  [[nodiscard]] const SamplingPlannerConfig& config() const { return config_; }
+
+ private:
+  void check(const core::PlanningContext& context);
+  void check_road_boundary(const core::PlanningContext& context);
+  void evaluate_cost(std::size_t i, const core::PlanningContext& context, bool with_risk);
+  [[nodiscard]] int select(const core::PlanningContext& context, bool with_risk, core::PlanResult& result);
+
+  SamplingPlannerConfig config_;
+  CandidateGenerator generator_;
+  std::vector<core::Candidate> candidates_;  // reused across cycles
+  SamplingPlanDetails details_;
+  std::vector<char> cost_done_;
+  std::vector<core::Vec2> headings_;  // unit heading of every candidate state (road-boundary check)
+  std::vector<int> family_;           // scratch of the road-boundary check
+  std::vector<int> off_road_;         // first off-road step per candidate
+  const core::ReferencePath* last_reference_ = nullptr;  // warm start of the ego's projection
+  double last_s_ = -1.0;
+  double last_t_ = 0.0;
+};
+
+/// Builds a planner from a config node / file (the sim's factory uses these).
+[[nodiscard]] std::unique_ptr<SamplingPlanner> make_sampling_planner(const YAML::Node& node,
+                                                                     std::string_view source = "<yaml>");
+[[nodiscard]] std::unique_ptr<SamplingPlanner> make_sampling_planner_from_file(const std::string& path);
+
+}  // namespace uap::planning

@@ -1,0 +1,277 @@
+// Frenet-lattice candidates: longitudinal profile per step, lateral quintic over t or s, the
+// Frenet derivatives (s, s', s'', d, d', d'') assembled per step and converted to Cartesian states
+// in reference frames looked up once per longitudinal profile (straight past the path's ends).
+#include "uap_sampling_planner/candidates.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace uap::planning {
+
+namespace {
+constexpr double kMinSpeed = 1e-3;           // s' below it: lateral motion over t is undefined
+constexpr double kMinLateralLength = 1e-2;   // d(s) over a shorter distance: keep the current slope
+constexpr double kFoldMargin = 1e-6;         // 1 - kappa d must stay above it (as in ReferencePath)
+}  // namespace
+
+std::string_view to_string(CandidateKind k) {
+  switch (k) {
+    case CandidateKind::primary: return "primary";
+    case CandidateKind::emergency_brake: return "emergency_brake";
+    case CandidateKind::emergency_accelerate: return "emergency_accelerate";
+  }
+  return "unknown";
+}
+
+FrenetStart FrenetStart::from(const core::FrenetState& f) {
+  FrenetStart s;
+  s.s = f.s;
+  s.s_dot = f.s_dot;
+  s.s_ddot = f.s_ddot;
+  s.d = f.d;
+  s.d_prime = f.d_prime;
+  s.d_pprime = f.d_pprime;
+  s.d_dot = f.d_prime * f.s_dot;
+  s.d_ddot = f.d_pprime * f.s_dot * f.s_dot + f.d_prime * f.s_ddot;
+  return s;
+}
+
+void end_velocities(double v0, const core::PlanningGoal& goal, double v_limit, double a_max,
+                    const SamplingConfig& config, std::vector<double>& out) {
+  out.clear();
+  const double T = config.horizon_s;
+  const double v = std::max(v0, 0.0);
+  double hi = std::min(v + 0.5 * a_max * T, v_limit);
+  double lo = std::max(0.01, v - a_max * T);
+  if (goal.velocity) {
+    lo = std::min(lo, std::max(0.01, goal.velocity->lo));
+    hi = std::max(hi, std::min(goal.velocity->hi, v_limit));
+  }
+  lo = std::min(lo, hi);
+  const int n = config.velocity_samples;
+  for (int j = 0; j < n; ++j) {
+    out.push_back(n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * static_cast<double>(j) / static_cast<double>(n - 1));
+  }
+  if (config.include_current_speed) out.push_back(std::min(v, v_limit));
+}
+
+PathFrame path_frame(const core::ReferencePath& reference, double s) {
+  const double length = reference.length();
+  const double s_in = std::clamp(s, 0.0, length);
+  PathFrame f;
+  f.theta = reference.heading(s_in);
+  f.t = core::Vec2(std::cos(f.theta), std::sin(f.theta));
+  f.p = reference.position(s_in);
+  if (s_in == s) {
+    f.kappa = reference.curvature(s_in);
+    f.dkappa = reference.curvature_derivative(s_in);
+  } else {
+    f.p += (s - s_in) * f.t;  // straight extension: kappa = dkappa = 0
+  }
+  return f;
+}
+
+bool frenet_to_cartesian(const PathFrame& f, const core::FrenetState& fs, double t_s, core::State& out,
+                         core::Vec2* heading) {
+  const double one_minus_kd = 1.0 - f.kappa * fs.d;
+  if (!(one_minus_kd > kFoldMargin)) return false;
+  // 1 - kappa d > 0, so the heading offset lies in (-pi/2, pi/2) and cos of it is positive.
+  const double tan_dt = fs.d_prime / one_minus_kd;
+  const double cos_dt = 1.0 / std::sqrt(1.0 + tan_dt * tan_dt);
+  const double kr_d_prime = f.dkappa * fs.d + f.kappa * fs.d_prime;
+  out.t_s = t_s;
+  out.x = f.p.x() - fs.d * f.t.y();
+  out.y = f.p.y() + fs.d * f.t.x();
+  out.yaw = core::wrap_angle(f.theta + std::atan(tan_dt));
+  out.curvature =
+      (((fs.d_pprime + kr_d_prime * tan_dt) * cos_dt * cos_dt) / one_minus_kd + f.kappa) * cos_dt / one_minus_kd;
+  // Negative s' is driving backwards along the path with the heading kept along it.
+  const double speed = std::abs(fs.s_dot) * one_minus_kd / cos_dt;
+  out.v = fs.s_dot < 0.0 ? -speed : speed;
+  const double dtheta_prime = one_minus_kd / cos_dt * out.curvature - f.kappa;
+  out.a = fs.s_ddot * one_minus_kd / cos_dt + fs.s_dot * fs.s_dot / cos_dt * (fs.d_prime * dtheta_prime - kr_d_prime);
+  if (heading != nullptr) {
+    const double sin_dt = tan_dt * cos_dt;
+    *heading = core::Vec2(f.t.x() * cos_dt - f.t.y() * sin_dt, f.t.y() * cos_dt + f.t.x() * sin_dt);
+  }
+  return std::isfinite(out.x) && std::isfinite(out.y);
+}
+
+CandidateGenerator::CandidateGenerator(const SamplingPlannerConfig& config)
+    : config_(config), steps_(config.horizon_steps()) {
+  config_.validate();
+  const int n = config_.sampling.lateral_offsets;
+  const double lo = config_.sampling.lateral_min_m, hi = config_.sampling.lateral_max_m;
+  for (int i = 0; i < n; ++i) {
+    lateral_.push_back(n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1));
+  }
+  velocities_.reserve(static_cast<std::size_t>(config_.sampling.velocity_samples + 1));
+  lon_.resize(static_cast<std::size_t>(steps_ + 1));
+  frames_.resize(static_cast<std::size_t>(steps_ + 1));
+}
+
+void CandidateGenerator::primary_profile(const FrenetStart& start, double v_end_mps) {
+  const double dt = config_.sampling.dt_s;
+  const Polynomial5 lon = quartic(start.s, start.s_dot, start.s_ddot, v_end_mps, 0.0, config_.sampling.horizon_s);
+  for (int k = 0; k <= steps_; ++k) {
+    const double t = k * dt;
+    lon_[static_cast<std::size_t>(k)] = {lon.value(t), lon.d1(t), lon.d2(t)};
+  }
+}
+
+void CandidateGenerator::emergency_profile(const FrenetStart& start, const core::VehicleParameters& vehicle,
+                                           CandidateKind kind, double v_limit_mps) {
+  const double dt = config_.sampling.dt_s;
+  const double v0 = std::max(start.s_dot, 0.0);
+  lon_[0] = {start.s, v0, start.s_ddot};
+  if (kind == CandidateKind::emergency_brake) {
+    const double a = config_.emergency.deceleration_mps2 > 0.0 ? config_.emergency.deceleration_mps2 : vehicle.a_max_mps2;
+    const double t_stop = v0 / a;
+    for (int k = 1; k <= steps_; ++k) {
+      const double t = std::min(k * dt, t_stop);
+      lon_[static_cast<std::size_t>(k)] = {start.s + v0 * t - 0.5 * a * t * t, v0 - a * t, k * dt < t_stop ? -a : 0.0};
+    }
+  } else {
+    // Piecewise-constant acceleration at the switching-speed limit of each step's start speed.
+    double s = start.s, v = v0;
+    for (int k = 1; k <= steps_; ++k) {
+      const double a = v < v_limit_mps ? std::min(vehicle.max_acceleration(v), (v_limit_mps - v) / dt) : 0.0;
+      s += v * dt + 0.5 * a * dt * dt;
+      v += a * dt;
+      const double a_next = v < v_limit_mps ? vehicle.max_acceleration(v) : 0.0;
+      lon_[static_cast<std::size_t>(k)] = {s, v, a_next};
+    }
+  }
+}
+
+void CandidateGenerator::fill_frames(const core::ReferencePath& reference) {
+  for (int k = 1; k <= steps_; ++k) {
+    frames_[static_cast<std::size_t>(k)] = path_frame(reference, lon_[static_cast<std::size_t>(k)].s);
+  }
+}
+
+void CandidateGenerator::lateral(const FrenetStart& start, const core::State& ego, double d_target_m,
+                                 bool lateral_over_s, core::Candidate& out, CandidateInfo& info,
+                                 core::Vec2* headings) const {
+  const double dt = config_.sampling.dt_s;
+  Polynomial5 lat;
+  const double lateral_length = lateral_over_s ? lon_.back().s - start.s : 0.0;
+  if (!lateral_over_s) {
+    lat = quintic(start.d, start.d_dot, start.d_ddot, d_target_m, 0.0, 0.0, config_.sampling.horizon_s);
+  } else if (lateral_length >= kMinLateralLength) {
+    lat = quintic(start.d, start.d_prime, start.d_pprime, d_target_m, 0.0, 0.0, lateral_length);
+  }
+  info.lateral_target_m = d_target_m;
+  info.low_speed = lateral_over_s;
+  info.rejection = Rejection::none;
+  info.off_road_step = -1;
+  info.collision_obstacle_id = -1;
+
+  auto& states = out.trajectory.states;
+  states.resize(static_cast<std::size_t>(steps_ + 1));  // no-op after the first cycle
+  out.trajectory.dt_s = dt;
+  states[0] = ego;
+  if (headings != nullptr) headings[0] = core::Vec2(std::cos(ego.yaw), std::sin(ego.yaw));
+  double sum_abs_d = 0.0;
+  for (int k = 1; k <= steps_; ++k) {
+    const Longitudinal& l = lon_[static_cast<std::size_t>(k)];
+    core::FrenetState f;
+    f.s = l.s;
+    f.s_dot = l.s_dot;
+    f.s_ddot = l.s_ddot;
+    if (lateral_over_s) {
+      const double sigma = l.s - start.s;
+      if (lateral_length < kMinLateralLength) {
+        f.d = start.d + start.d_prime * sigma;
+        f.d_prime = start.d_prime;
+        f.d_pprime = 0.0;
+      } else {
+        // Beyond the planned distance the offset is held (the quintic ends with d' = d'' = 0).
+        const double x = std::clamp(sigma, 0.0, lateral_length);
+        f.d = lat.value(x);
+        f.d_prime = lat.d1(x);
+        f.d_pprime = lat.d2(x);
+      }
+    } else {
+      const double t = k * dt;
+      const double d_dot = lat.d1(t);
+      const double d_ddot = lat.d2(t);
+      const double sd = std::max(l.s_dot, kMinSpeed);
+      f.d = lat.value(t);
+      f.d_prime = d_dot / sd;
+      f.d_pprime = (d_ddot - f.d_prime * l.s_ddot) / (sd * sd);
+    }
+    sum_abs_d += std::abs(f.d);
+    auto& st = states[static_cast<std::size_t>(k)];
+    const bool converted = frenet_to_cartesian(frames_[static_cast<std::size_t>(k)], f, ego.t_s + k * dt, st,
+                                               headings != nullptr ? headings + k : nullptr);
+    if (converted && limits_ != nullptr) {
+      info.rejection = check_step(&states[static_cast<std::size_t>(k - 1)], st, dt, *limits_);
+    }
+    if (!converted || info.rejection != Rejection::none) {
+      if (!converted) info.rejection = Rejection::frenet_domain;
+      for (int j = k; j <= steps_; ++j) {
+        core::State& h = states[static_cast<std::size_t>(j)];
+        h = states[static_cast<std::size_t>(k - 1)];
+        h.t_s = ego.t_s + j * dt;
+        if (j > k) h.v = h.a = 0.0;  // held in place: not a motion anyone executes
+        if (headings != nullptr) headings[j] = headings[k - 1];
+      }
+      sum_abs_d += std::abs(f.d) * (steps_ - k);
+      break;
+    }
+  }
+  info.mean_abs_offset_m = sum_abs_d / steps_;
+}
+
+void CandidateGenerator::generate(const core::ReferencePath& reference, const FrenetStart& start,
+                                  const core::State& ego, const core::VehicleParameters& vehicle,
+                                  const core::PlanningGoal& goal, std::vector<core::Candidate>& candidates,
+                                  std::vector<CandidateInfo>& info, const FeasibilityLimits* limits,
+                                  std::vector<core::Vec2>* headings) {
+  limits_ = limits;
+  const std::size_t total = static_cast<std::size_t>(config_.primary_count() + config_.emergency_count());
+  candidates.resize(total);
+  info.resize(total);
+  const std::size_t stride = static_cast<std::size_t>(steps_ + 1);
+  if (headings != nullptr) headings->resize(total * stride);
+  const auto heading_row = [&](std::size_t c) { return headings != nullptr ? headings->data() + c * stride : nullptr; };
+  const double v_limit = config_.feasibility.max_speed_mps > 0.0
+                             ? std::min(config_.feasibility.max_speed_mps, vehicle.v_max_mps)
+                             : vehicle.v_max_mps;
+  const double a_range =
+      config_.sampling.velocity_range_accel_mps2 > 0.0 ? config_.sampling.velocity_range_accel_mps2 : vehicle.a_max_mps2;
+  end_velocities(start.s_dot, goal, v_limit, a_range, config_.sampling, velocities_);
+  const bool low_speed = start.s_dot < config_.sampling.low_speed_threshold_mps;
+  const std::size_t nv = velocities_.size();
+  for (std::size_t j = 0; j < nv; ++j) {
+    primary_profile(start, velocities_[j]);
+    fill_frames(reference);
+    for (std::size_t i = 0; i < lateral_.size(); ++i) {
+      const std::size_t c = i * nv + j;
+      info[c].kind = CandidateKind::primary;
+      info[c].end_speed_mps = velocities_[j];
+      candidates[c].emergency = false;
+      lateral(start, ego, lateral_[i], low_speed, candidates[c], info[c], heading_row(c));
+    }
+  }
+  std::size_t c = lateral_.size() * nv;
+  if (config_.emergency.enabled) {
+    const int n = config_.emergency.lateral_targets;
+    for (const CandidateKind kind : {CandidateKind::emergency_brake, CandidateKind::emergency_accelerate}) {
+      emergency_profile(start, vehicle, kind, v_limit);
+      fill_frames(reference);
+      for (int j = 0; j < n; ++j, ++c) {
+        // The current offset and steps around it; with an even count the extra one is to the right.
+        const double d = start.d + static_cast<double>(j - n / 2) * config_.emergency.lateral_step_m;
+        info[c].kind = kind;
+        info[c].end_speed_mps = lon_.back().s_dot;
+        candidates[c].emergency = true;
+        lateral(start, ego, d, true, candidates[c], info[c], heading_row(c));  // d(s): bounded curvature
+      }
+    }
+  }
+  limits_ = nullptr;
+}
+
+}  // namespace uap::planning

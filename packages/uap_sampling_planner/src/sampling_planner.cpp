@@ -1,0 +1,298 @@
+// SamplingPlanner::plan: Algorithm 2 of the paper for one cycle.
+#include "uap_sampling_planner/sampling_planner.hpp"
+
+#include "uap_sampling_planner/cost.hpp"
+#include "uap_sampling_planner/road_boundary.hpp"
+
+#include "uap_core/occupancy.hpp"
+#include "uap_core/reference_path.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace uap::planning {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Straight braking along the current heading: the last-resort trajectory when the ego cannot be
+/// placed in the reference frame.
+core::Trajectory braking_in_place(const core::State& ego, const core::VehicleParameters& vehicle, int steps, double dt) {
+  core::Trajectory tr;
+  tr.dt_s = dt;
+  tr.states.resize(static_cast<std::size_t>(steps + 1));
+  tr.states[0] = ego;
+  const double v0 = std::max(ego.v, 0.0);
+  const double a = vehicle.a_max_mps2;
+  const double t_stop = v0 / a;
+  for (int k = 1; k <= steps; ++k) {
+    const double t = std::min(k * dt, t_stop);
+    const double s = v0 * t - 0.5 * a * t * t;
+    core::State& x = tr.states[static_cast<std::size_t>(k)];
+    x = ego;
+    x.t_s = ego.t_s + k * dt;
+    x.x = ego.x + s * std::cos(ego.yaw);
+    x.y = ego.y + s * std::sin(ego.yaw);
+    x.v = v0 - a * t;
+    x.a = k * dt < t_stop ? -a : 0.0;
+    x.curvature = 0.0;
+  }
+  return tr;
+}
+
+core::CandidateTier tier_of(Rejection r) {
+  switch (r) {
+    case Rejection::none: return core::CandidateTier::valid;
+    case Rejection::collision_check: return core::CandidateTier::collision_check_failed;
+    case Rejection::off_road: return core::CandidateTier::off_road;
+    default: return core::CandidateTier::infeasible;
+  }
+}
+
+}  // namespace
+
+SamplingPlanner::SamplingPlanner(SamplingPlannerConfig config)
+    : config_((config.validate(), std::move(config))), generator_(config_) {
+  const std::size_t n = static_cast<std::size_t>(config_.primary_count() + config_.emergency_count());
+  candidates_.resize(n);
+  for (auto& c : candidates_) c.trajectory.states.resize(static_cast<std::size_t>(config_.horizon_steps() + 1));
+  details_.info.resize(n);
+  cost_done_.resize(n, 0);
+  headings_.resize(n * static_cast<std::size_t>(config_.horizon_steps() + 1));
+  family_.resize(n);
+  off_road_.resize(n, -1);
+}
+
+void SamplingPlanner::check_road_boundary(const core::PlanningContext& ctx) {
+  const RoadBoundaryCheck boundary(*ctx.drivable, ctx.vehicle, config_.checks.boundary_group_steps);
+  const std::size_t stride = static_cast<std::size_t>(config_.horizon_steps() + 1);
+  // Families of candidates close in space, in spatial order: per lateral target the primary
+  // candidates by end velocity (s(t) grows with it at every step), then each emergency set by its
+  // lateral target. Only candidates that passed feasibility take part.
+  const auto run_family = [&](std::size_t m) {
+    boundary.run(candidates_, headings_, stride, std::span<int>(family_.data(), m), off_road_);
+  };
+  const std::size_t nv = generator_.last_end_velocities().size();
+  const std::size_t nl = generator_.lateral_targets().size();
+  for (std::size_t i = 0; i < nl; ++i) {
+    std::size_t m = 0;
+    for (std::size_t j = 0; j < nv; ++j) {
+      const std::size_t c = i * nv + j;
+      if (details_.info[c].rejection != Rejection::none) continue;
+      // insertion by end speed (at most 15 entries)
+      std::size_t pos = m++;
+      while (pos > 0 && details_.info[static_cast<std::size_t>(family_[pos - 1])].end_speed_mps >
+                            details_.info[c].end_speed_mps) {
+        family_[pos] = family_[pos - 1];
+        --pos;
+      }
+      family_[pos] = static_cast<int>(c);
+    }
+    run_family(m);
+  }
+  const std::size_t n_primary = nl * nv;
+  const std::size_t n_set = (candidates_.size() - n_primary) / 2;
+  for (std::size_t set = 0; set < 2 && n_set > 0; ++set) {
+    std::size_t m = 0;
+    for (std::size_t c = n_primary + set * n_set; c < n_primary + (set + 1) * n_set; ++c) {
+      if (details_.info[c].rejection == Rejection::none) family_[m++] = static_cast<int>(c);
+    }
+    run_family(m);
+  }
+}
+
+void SamplingPlanner::check(const core::PlanningContext& ctx) {
+  const bool road = config_.checks.road_boundary && ctx.drivable != nullptr;
+  const bool collision = config_.checks.preliminary_collision && ctx.risk != nullptr && ctx.predictions != nullptr &&
+                         !ctx.predictions->obstacles.empty();
+  // Order: feasibility, road boundary, preliminary collision check. A later check only runs when
+  // the earlier ones pass, as a worse tier already decides the candidate. Feasibility ran step by
+  // step while generating (CandidateGenerator::generate with limits).
+  if (road) check_road_boundary(ctx);
+  for (std::size_t i = 0; i < candidates_.size(); ++i) {
+    core::Candidate& c = candidates_[i];
+    CandidateInfo& info = details_.info[i];
+    if (info.rejection == Rejection::none && road) {
+      info.off_road_step = off_road_[i];
+      if (info.off_road_step >= 0) info.rejection = Rejection::off_road;
+    }
+    if (info.rejection == Rejection::none && collision) {
+      const core::PreliminaryCheckResult r = ctx.risk->preliminary_check(c.trajectory);
+      if (!r.pass) {
+        info.rejection = Rejection::collision_check;
+        info.collision_obstacle_id = r.obstacle_id;
+      }
+    }
+    c.tier = tier_of(info.rejection);
+    details_.rejections.add(info.rejection);
+  }
+}
+
+void SamplingPlanner::evaluate_cost(std::size_t i, const core::PlanningContext& ctx, bool with_risk) {
+  if (cost_done_[i] != 0) return;
+  cost_done_[i] = 1;
+  core::Candidate& c = candidates_[i];
+  const CandidateInfo& info = details_.info[i];
+  core::CostTerms& t = c.cost;
+  t.risk = with_risk ? ctx.risk->total(c.trajectory) : 0.0;
+  t.boundary = info.off_road_step >= 0
+                   ? boundary_harm(c.trajectory.states[static_cast<std::size_t>(info.off_road_step)].v, config_.cost)
+                   : 0.0;
+  t.target = target_cost(c.trajectory, details_.desired_speed_mps);
+  t.global_path = info.mean_abs_offset_m;
+  total_cost(t, config_.cost);
+}
+
+int SamplingPlanner::select(const core::PlanningContext& ctx, bool with_risk, core::PlanResult& result) {
+  const std::size_t n_primary = static_cast<std::size_t>(details_.primary_count);
+  const std::size_t n = candidates_.size();
+  const auto best_in = [&](std::size_t lo, std::size_t hi, core::CandidateTier tier) {
+    int best = -1;
+    double best_cost = kInf;
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (candidates_[i].tier != tier) continue;
+      evaluate_cost(i, ctx, with_risk);
+      if (best < 0 || candidates_[i].cost.total < best_cost) {
+        best = static_cast<int>(i);
+        best_cost = candidates_[i].cost.total;
+      }
+    }
+    return best;
+  };
+  for (int t = 0; t <= static_cast<int>(config_.selection.min_passing_tier); ++t) {
+    const auto tier = static_cast<core::CandidateTier>(t);
+    // Primary candidates first; the emergency ones compete with them only when configured.
+    int best = best_in(0, config_.selection.emergency_in_primary ? n : n_primary, tier);
+    if (best < 0 && !config_.selection.emergency_in_primary) best = best_in(n_primary, n, tier);
+    if (best < 0) continue;
+    const bool emergency = candidates_[static_cast<std::size_t>(best)].emergency;
+    if (emergency) {
+      result.status = core::PlanStatus::emergency;
+      result.reason = std::string("emergency_candidate_") + std::string(core::to_string(tier));
+    } else if (tier == core::CandidateTier::valid) {
+      result.status = core::PlanStatus::ok;
+    } else {
+      result.status = core::PlanStatus::fallback;
+      result.reason = "no_valid_candidate: best tier " + std::string(core::to_string(tier));
+    }
+    return best;
+  }
+  // Nothing passed: the least-risk emergency candidate (best tier first, then k_r C_r + k_b C_b,
+  // then total cost); without emergency candidates the primary ones stand in.
+  const std::size_t lo = n > n_primary ? n_primary : 0;
+  int best = -1;
+  for (std::size_t i = lo; i < n; ++i) {
+    evaluate_cost(i, ctx, with_risk);
+    if (best < 0) {
+      best = static_cast<int>(i);
+      continue;
+    }
+    const core::Candidate& a = candidates_[i];
+    const core::Candidate& b = candidates_[static_cast<std::size_t>(best)];
+    const double ra = config_.cost.k_risk * a.cost.risk + config_.cost.k_boundary * a.cost.boundary;
+    const double rb = config_.cost.k_risk * b.cost.risk + config_.cost.k_boundary * b.cost.boundary;
+    if (a.tier < b.tier || (a.tier == b.tier && (ra < rb || (ra == rb && a.cost.total < b.cost.total)))) {
+      best = static_cast<int>(i);
+    }
+  }
+  result.status = core::PlanStatus::emergency;
+  result.reason = "no_candidate_passed";
+  return best;
+}
+
+core::PlanResult SamplingPlanner::plan(const core::PlanningContext& ctx) {
+  const auto t_start = Clock::now();
+  if (ctx.reference == nullptr) throw std::invalid_argument("SamplingPlanner::plan: context.reference is null");
+  core::PlanResult result;
+  details_.rejections.clear();
+  details_.selected = -1;
+  details_.primary_count = config_.primary_count();
+  const int steps = config_.horizon_steps();
+
+  // The ego in the Frenet frame, warm-started from the last cycle on the same path.
+  const bool warm = ctx.reference == last_reference_ && last_s_ >= 0.0 && ctx.ego.t_s >= last_t_;
+  core::FrenetState fs;
+  try {
+    fs = ctx.reference->to_frenet(ctx.ego, warm ? last_s_ : -1.0);
+  } catch (const core::FrenetDomainError& e) {
+    result.trajectory = braking_in_place(ctx.ego, ctx.vehicle, steps, config_.sampling.dt_s);
+    result.status = core::PlanStatus::failed;
+    result.reason = std::string("ego_outside_reference_frame: ") + e.what();
+    last_reference_ = nullptr;
+    result.timings.total_ms = ms_since(t_start);
+    return result;
+  }
+  last_reference_ = ctx.reference;
+  last_s_ = fs.s;
+  last_t_ = ctx.ego.t_s;
+  const FrenetStart start = FrenetStart::from(fs);
+  details_.low_speed = start.s_dot < config_.sampling.low_speed_threshold_mps;
+  details_.desired_speed_mps =
+      desired_speed(ctx.goal, fs.s, std::max(fs.s_dot, 0.0), ctx.ego.t_s, config_.sampling.horizon_s, config_.cost);
+
+  // 1. Candidates.
+  // Feasibility is checked per step while converting (the generator stops at an infeasible step).
+  const FeasibilityLimits limits = FeasibilityLimits::from(ctx.vehicle, config_.feasibility);
+  generator_.generate(*ctx.reference, start, ctx.ego, ctx.vehicle, ctx.goal, candidates_, details_.info, &limits,
+                      &headings_);
+  result.timings.candidates_ms = ms_since(t_start);
+
+  // The risk model is prepared once per cycle, before the preliminary checks and the costs use it.
+  const bool with_risk = ctx.risk != nullptr && ctx.predictions != nullptr;
+  double risk_ms = 0.0;
+  if (with_risk) {
+    const auto t_prepare = Clock::now();
+    ctx.risk->prepare(*ctx.predictions, ctx.vehicle);
+    risk_ms = ms_since(t_prepare);
+  }
+
+  // 2. Checks -> tiers (road boundary, preliminary collision).
+  const auto t_checks = Clock::now();
+  check(ctx);
+  result.timings.checks_ms = ms_since(t_checks);
+
+  // 3. Cost: every feasible candidate (the infeasible only when the fallback needs them).
+  const auto t_cost = Clock::now();
+  std::fill(cost_done_.begin(), cost_done_.end(), 0);
+  for (std::size_t i = 0; i < candidates_.size(); ++i) {
+    if (candidates_[i].tier != core::CandidateTier::infeasible) {
+      evaluate_cost(i, ctx, with_risk);
+    } else {
+      candidates_[i].cost = core::CostTerms{0.0, 0.0, 0.0, details_.info[i].mean_abs_offset_m, kInf};
+    }
+  }
+  // 4. Selection (may evaluate the cost of infeasible emergency candidates).
+  const int best = select(ctx, with_risk, result);
+  result.timings.risk_ms = risk_ms + ms_since(t_cost);
+  details_.selected = best;
+
+  if (best >= 0) {
+    result.trajectory = candidates_[static_cast<std::size_t>(best)].trajectory;
+  } else {
+    result.trajectory = braking_in_place(ctx.ego, ctx.vehicle, steps, config_.sampling.dt_s);
+    result.status = core::PlanStatus::failed;
+    result.reason = "no_candidate";
+  }
+  if (config_.output.candidates) result.candidates = candidates_;
+  result.timings.total_ms = ms_since(t_start);
+  return result;
+}
+
+std::unique_ptr<SamplingPlanner> make_sampling_planner(const YAML::Node& node, std::string_view source) {
+  return std::make_unique<SamplingPlanner>(sampling_planner_config_from_yaml(node, source));
+}
+
+std::unique_ptr<SamplingPlanner> make_sampling_planner_from_file(const std::string& path) {
+  return std::make_unique<SamplingPlanner>(load_sampling_planner_config(path));
+}
+
+}  // namespace uap::planning

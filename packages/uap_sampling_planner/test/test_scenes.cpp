@@ -1,0 +1,240 @@
+// Scenes built in the test, closed loop by executing the first step of every plan: an obstacle
+// stopped in the ego's lane, an empty road to a goal, a road narrower than the car.
+#include "uap_sampling_planner/sampling_planner.hpp"
+
+#include "test_doubles.hpp"
+
+#include "uap_core/collision.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+namespace uap::planning {
+
+namespace {
+
+struct Scene {
+  core::ReferencePath reference = testing::straight_path(-20.0, 400.0);  // s = x + 20
+  core::DrivableArea drivable;
+  std::vector<testing::ObstacleSpec> obstacles;
+  core::PlanningGoal goal;
+  core::VehicleParameters vehicle;
+};
+
+struct LoopRun {
+  std::vector<core::State> executed;
+  std::vector<core::PlanStatus> status;
+  bool collided = false;
+};
+
+core::State start_state(double x, double v) {
+  core::State s;
+  s.x = x;
+  s.v = v;
+  return s;
+}
+
+/// Closed loop: plan, execute states[1], repeat; stops early when `stop(state)` holds.
+template <class Stop>
+LoopRun simulate(SamplingPlanner& planner, const Scene& scene, core::State ego, int steps, Stop stop) {
+  testing::BumpRisk risk;
+  LoopRun run;
+  run.executed.push_back(ego);
+  for (int k = 0; k < steps && !stop(ego); ++k) {
+    const core::PredictionSet pred = testing::predictions(scene.obstacles, ego.t_s, planner.config().horizon_steps());
+    core::PlanningContext ctx;
+    ctx.ego = ego;
+    ctx.vehicle = scene.vehicle;
+    ctx.reference = &scene.reference;
+    ctx.drivable = &scene.drivable;
+    ctx.predictions = &pred;
+    ctx.risk = &risk;
+    ctx.goal = scene.goal;
+    const core::PlanResult plan = planner.plan(ctx);
+    EXPECT_EQ(plan.trajectory.states.size(), 31u);
+    EXPECT_EQ(plan.candidates.size(), 241u);
+    run.status.push_back(plan.status);
+    ego = plan.trajectory.states.at(1);
+    run.executed.push_back(ego);
+    const core::OrientedBox me = core::footprint(ego, scene.vehicle.length_m, scene.vehicle.width_m);
+    for (const auto& o : scene.obstacles) {
+      const core::OrientedBox box{core::Vec2(o.x, o.y), o.yaw, o.length, o.width};
+      if (core::boxes_overlap(me, box)) run.collided = true;
+    }
+  }
+  return run;
+}
+
+int count(const LoopRun& r, core::PlanStatus s) {
+  int n = 0;
+  for (auto x : r.status) n += x == s ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+TEST(Scenes, ObstacleStoppedInTheLaneOnATwoLaneRoadIsPassedOrStoppedFor) {
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);  // ego lane + a left lane
+  scene.obstacles = {{1, 60.0, 0.0, 0.0, 0.0}};
+  scene.goal.s_goal_m = 220.0;
+  scene.goal.time_s = {14.0, 22.0};
+  SamplingPlanner planner;
+  const LoopRun run = simulate(planner, scene, start_state(0.0, 12.0), 120, [](const core::State&) { return false; });
+  EXPECT_FALSE(run.collided);
+  double max_y = 0.0;
+  for (const auto& s : run.executed) max_y = std::max(max_y, s.y);
+  const core::State& last = run.executed.back();
+  const bool passed = last.x > 70.0;
+  const bool stopped = last.x < 60.0 - 4.5 && std::abs(last.v) < 0.5;
+  EXPECT_TRUE(passed || stopped) << "x " << last.x << " v " << last.v;
+  if (passed) {
+    EXPECT_GT(max_y, 1.5);  // it changed lane to get by
+  }
+  EXPECT_EQ(count(run, core::PlanStatus::failed), 0);
+  std::cout << "[scene] two-lane: passed=" << passed << " max_y=" << max_y << " final x=" << last.x
+            << " v=" << last.v << " ok=" << count(run, core::PlanStatus::ok) << "/" << run.status.size() << "\n";
+}
+
+TEST(Scenes, ObstacleStoppedInTheOnlyLaneMakesTheEgoStopWithoutCollision) {
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 1.75);
+  scene.obstacles = {{1, 60.0, 0.0, 0.0, 0.0}};
+  scene.goal.s_goal_m = 220.0;
+  scene.goal.time_s = {14.0, 22.0};
+  SamplingPlanner planner;
+  const LoopRun run = simulate(planner, scene, start_state(0.0, 12.0), 120, [](const core::State&) { return false; });
+  EXPECT_FALSE(run.collided);
+  const core::State& last = run.executed.back();
+  EXPECT_LT(last.x, 60.0 - 4.5);
+  EXPECT_LT(std::abs(last.v), 0.5);
+  EXPECT_EQ(count(run, core::PlanStatus::failed), 0);
+  std::cout << "[scene] one lane: final x=" << last.x << " v=" << last.v << "\n";
+}
+
+TEST(Scenes, EmptyRoadReachesTheGoalInItsWindowAtALegalSpeed) {
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
+  scene.goal.s_goal_m = 150.0;  // x = 130
+  scene.goal.time_s = {8.0, 14.0};
+  scene.goal.velocity = core::Interval{8.0, 16.0};
+  SamplingPlanner planner;
+  const LoopRun run = simulate(planner, scene, start_state(0.0, 5.0), 300,
+                           [](const core::State& s) { return s.x + 20.0 >= 150.0; });
+  const core::State& last = run.executed.back();
+  ASSERT_GE(last.x + 20.0, 150.0) << "goal not reached";
+  EXPECT_GE(last.t_s, 8.0 - 1e-9);
+  EXPECT_LE(last.t_s, 14.0 + 1e-9);
+  EXPECT_GE(last.v, 8.0);
+  EXPECT_LE(last.v, 16.0);
+  for (const auto& s : run.executed) {
+    EXPECT_LE(s.v, scene.vehicle.v_max_mps);
+    EXPECT_GE(s.v, 0.0);
+    EXPECT_LE(std::abs(s.y), 1.75 - 0.5 * scene.vehicle.width_m + 1e-6);
+  }
+  EXPECT_EQ(count(run, core::PlanStatus::ok), static_cast<int>(run.status.size()));
+  std::cout << "[scene] empty road: goal at t=" << last.t_s << " s, v=" << last.v << " m/s\n";
+}
+
+TEST(Scenes, RoadNarrowerThanTheCarGivesAnEmergencyTrajectory) {
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, -0.6, 0.6);  // 1.2 m < 1.61 m
+  SamplingPlanner planner;
+  testing::BumpRisk risk;
+  const core::PredictionSet pred;
+  core::PlanningContext ctx;
+  ctx.ego = start_state(0.0, 10.0);
+  ctx.reference = &scene.reference;
+  ctx.drivable = &scene.drivable;
+  ctx.predictions = &pred;
+  ctx.risk = &risk;
+  const core::PlanResult plan = planner.plan(ctx);
+  EXPECT_EQ(plan.status, core::PlanStatus::emergency);
+  EXPECT_EQ(plan.reason, "no_candidate_passed");
+  ASSERT_EQ(plan.trajectory.states.size(), 31u);
+  EXPECT_TRUE(plan.candidates.at(static_cast<std::size_t>(planner.last_details().selected)).emergency);
+  for (const auto& c : plan.candidates) {
+    EXPECT_TRUE(c.tier == core::CandidateTier::off_road || c.tier == core::CandidateTier::infeasible);
+  }
+  EXPECT_EQ(planner.last_details().rejections[Rejection::none], 0);
+  EXPECT_GT(planner.last_details().rejections[Rejection::off_road], 0);
+}
+
+TEST(Planner, ResultCarriesTiersCostsCountsAndTimings) {
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
+  scene.obstacles = {{1, 30.0, 0.0, 0.0, 0.0}};
+  scene.goal.s_goal_m = 200.0;
+  scene.goal.time_s = {10.0, 20.0};
+  SamplingPlanner planner;
+  testing::BumpRisk risk;
+  const core::PredictionSet pred = testing::predictions(scene.obstacles, 0.0, 30);
+  core::PlanningContext ctx;
+  ctx.ego = start_state(0.0, 12.0);
+  ctx.reference = &scene.reference;
+  ctx.drivable = &scene.drivable;
+  ctx.predictions = &pred;
+  ctx.risk = &risk;
+  ctx.goal = scene.goal;
+  const core::PlanResult plan = planner.plan(ctx);
+  const SamplingPlanDetails& det = planner.last_details();
+  ASSERT_EQ(plan.candidates.size(), 241u);
+  ASSERT_EQ(det.info.size(), 241u);
+  int total = 0;
+  for (const int n : det.rejections.count) total += n;
+  EXPECT_EQ(total, 241);
+  EXPECT_GT(det.rejections[Rejection::collision_check], 0);  // straight on at speed hits it
+  EXPECT_GT(det.rejections[Rejection::off_road], 0);         // d = -3.5 leaves the road
+  EXPECT_GT(det.rejections[Rejection::none], 0);
+  EXPECT_EQ(plan.status, core::PlanStatus::ok);
+  const core::Candidate& chosen = plan.candidates[static_cast<std::size_t>(det.selected)];
+  EXPECT_EQ(chosen.tier, core::CandidateTier::valid);
+  for (const auto& c : plan.candidates) {
+    if (c.tier == core::CandidateTier::valid && !c.emergency) {
+      EXPECT_GE(c.cost.total, chosen.cost.total);
+    }
+    if (c.tier != core::CandidateTier::infeasible) {
+      EXPECT_NEAR(c.cost.total, 50 * c.cost.risk + 50 * c.cost.boundary + c.cost.target + 0.5 * c.cost.global_path, 1e-9);
+    }
+    if (c.tier == core::CandidateTier::off_road) {
+      EXPECT_GT(c.cost.boundary, 0.0);
+    }
+  }
+  EXPECT_GT(plan.timings.total_ms, 0.0);
+  EXPECT_GE(plan.timings.total_ms, plan.timings.candidates_ms);
+  // Same input, same plan (buffers reused across cycles).
+  const core::PlanResult again = planner.plan(ctx);
+  EXPECT_EQ(again.trajectory.states.back().x, plan.trajectory.states.back().x);
+  std::cout << "[planner] timings ms: total " << plan.timings.total_ms << " candidates " << plan.timings.candidates_ms
+            << " checks " << plan.timings.checks_ms << " cost+select " << plan.timings.risk_ms << "\n";
+}
+
+TEST(Planner, NoRiskModelAndNoDrivableAreaStillPlan) {
+  Scene scene;
+  SamplingPlanner planner;
+  core::PlanningContext ctx;
+  ctx.ego = start_state(0.0, 8.0);
+  ctx.reference = &scene.reference;
+  const core::PlanResult plan = planner.plan(ctx);
+  EXPECT_EQ(plan.status, core::PlanStatus::ok);
+  EXPECT_EQ(plan.trajectory.states.size(), 31u);
+  ctx.reference = nullptr;
+  EXPECT_THROW((void)planner.plan(ctx), std::invalid_argument);
+}
+
+TEST(Planner, EgoOutsideTheFrameGetsABrakingTrajectory) {
+  SamplingPlanner planner;
+  const core::ReferencePath ref = testing::straight_path(0.0, 50.0);
+  core::PlanningContext ctx;
+  ctx.ego = start_state(-30.0, 8.0);  // before the start of the path
+  ctx.reference = &ref;
+  const core::PlanResult plan = planner.plan(ctx);
+  ASSERT_EQ(plan.trajectory.states.size(), 31u);
+  if (plan.status == core::PlanStatus::failed) {
+    EXPECT_NEAR(plan.trajectory.states.back().v, 0.0, 1e-9);
+  }
+}
+
+}  // namespace uap::planning
