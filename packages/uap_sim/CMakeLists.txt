@@ -12,6 +12,9 @@ endif()
 
 find_package(uap_core REQUIRED)
 find_package(uap_scenario REQUIRED)
+find_package(uap_prediction REQUIRED)
+find_package(uap_risk REQUIRED)
+find_package(uap_sampling_planner REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -34,6 +37,7 @@ add_library(uap_sim
   src/generator.cpp
   src/render.cpp
   src/config_paths.cpp
+  src/oracle.cpp
 )
 add_library(uap_sim::uap_sim ALIAS uap_sim)
 target_compile_options(uap_sim PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
@@ -46,7 +50,8 @@ target_compile_definitions(uap_sim PRIVATE
   UAP_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   UAP_REPO_ROOT="${UAP_REPO_ROOT}")
 target_link_libraries(uap_sim
-  PUBLIC uap_scenario::uap_scenario uap_core::uap_core
+  PUBLIC uap_scenario::uap_scenario uap_core::uap_core uap_prediction::uap_prediction
+  PRIVATE uap_risk::uap_risk uap_sampling_planner::uap_sampling_planner
   PRIVATE pugixml::pugixml yaml-cpp nlohmann_json::nlohmann_json PkgConfig::CAIROMM)
 
 include(CMakePackageConfigHelpers)
@@ -68,7 +73,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/uap_simConfig.cmake
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(t test_simulator test_perception test_generator test_metrics test_solution)
+  foreach(t test_simulator test_perception test_generator test_metrics test_solution test_methods)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE uap_sim GTest::gtest_main)
     target_compile_options(${t} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
@@ -81,8 +86,11 @@ find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(bench_sim bench/bench_sim.cpp)
   target_link_libraries(bench_sim PRIVATE uap_sim benchmark::benchmark)
-  install(TARGETS bench_sim RUNTIME DESTINATION lib/uap_sim)
+  add_executable(bench_cycle bench/bench_cycle.cpp)
+  target_link_libraries(bench_cycle PRIVATE uap_risk::uap_risk uap_sampling_planner::uap_sampling_planner benchmark::benchmark)
+  install(TARGETS bench_sim bench_cycle RUNTIME DESTINATION lib/uap_sim)
   if(BUILD_TESTING)
     add_test(NAME bench_sim_smoke COMMAND bench_sim --benchmark_min_time=0.001)
+    add_test(NAME bench_cycle_smoke COMMAND bench_cycle --benchmark_min_time=0.001)
   endif()
 endif()

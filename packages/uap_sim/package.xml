@@ -8,6 +8,9 @@
   <buildtool_depend>cmake</buildtool_depend>
   <depend>uap_core</depend>
   <depend>uap_scenario</depend>
+  <depend>uap_prediction</depend>
+  <depend>uap_risk</depend>
+  <depend>uap_sampling_planner</depend>
   <depend>pugixml</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json</depend>

@@ -2,6 +2,7 @@
 #include "uap_sim/evaluation.hpp"
 
 #include "uap_scenario/io.hpp"
+#include "uap_sim/oracle.hpp"
 #include "uap_sim/solution.hpp"
 
 #include <algorithm>
@@ -129,9 +130,16 @@ void ProgressBar::finish() {
 
 ProgressBar::~ProgressBar() { finish(); }
 
+namespace {
+/// A scenario the method cannot run by construction (reported, not an error).
+struct Skipped : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+}  // namespace
+
 ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, const std::string& planner,
                             const PerceptionConfig& perception, std::vector<StepTime>* steps, SimulationResult* full,
-                            const StepObserver& observer) {
+                            const StepObserver& observer, int record_plans_every) {
   ScenarioResult r;
   r.file = file.filename().string();
   r.scenario = file.stem().string();
@@ -141,14 +149,25 @@ ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, cons
   try {
     const scenario::Scenario sc = scenario::read_scenario(file);
     r.scenario = sc.benchmark_id;
-    if (sc.planning_problems.empty()) throw std::runtime_error(file.string() + ": no planning problem");
+    if (sc.planning_problems.empty()) throw Skipped(file.string() + ": no planning problem");
     const scenario::PlanningProblem& pp = sc.planning_problems.front();
     MethodContext ctx{&sc, file, pp.id};
     MethodInstance inst = instantiate(method, ctx, planner);
-    ClosedLoop loop(sc, pp.id);
+    SimulationConfig config;
+    config.record_plans_every = record_plans_every;
+    ClosedLoop loop(sc, pp.id, config);
+    if (loop.reference() == nullptr && r.planner != "solution_replay") {
+      throw Skipped(file.string() + ": no route from the initial state to the goal (planning problem " +
+                    std::to_string(pp.id) + ")");
+    }
     PerceptionConfig pc = perception;
     pc.seed = scenario_seed(perception.seed, sc.benchmark_id);
-    SimulationResult sim = loop.run(*inst.planner, inst.predictor.get(), inst.risk.get(), pc, observer);
+    const OraclePredictor truth(sc, OraclePredictor::default_covariance());
+    GroundTruthRisk gt;
+    gt.model = inst.ground_truth_risk.get();
+    gt.futures = [&truth](double t0, int n, double dt) { return truth.predict_all(t0, n, dt); };
+    SimulationResult sim = loop.run(*inst.planner, inst.predictor.get(), inst.risk.get(), pc, observer,
+                                    inst.risk != nullptr ? &gt : nullptr);
     r.outcome = std::string(to_string(sim.outcome));
     r.outcome_step = sim.outcome_step;
     r.collision_obstacle = sim.collision_obstacle;
@@ -164,6 +183,9 @@ ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, cons
       }
     }
     if (full != nullptr) *full = std::move(sim);
+  } catch (const Skipped& e) {
+    r.outcome = "skipped";
+    r.error = e.what();
   } catch (const std::exception& e) {
     r.outcome = "error";
     r.error = e.what();

@@ -1,7 +1,12 @@
 // Method registry (methods.yaml) and the planner / predictor / risk-model factory registries.
 #include "uap_sim/methods.hpp"
 
+#include "uap_prediction/constant_velocity.hpp"
+#include "uap_risk/parameters.hpp"
+#include "uap_risk/risk_models.hpp"
+#include "uap_sampling_planner/sampling_planner.hpp"
 #include "uap_sim/config_paths.hpp"
+#include "uap_sim/oracle.hpp"
 #include "uap_sim/replay_planner.hpp"
 #include "uap_sim/solution.hpp"
 
@@ -38,6 +43,15 @@ std::unique_ptr<core::TrajectoryPlanner> make_solution_replay(const MethodSpec& 
   return std::make_unique<ReplayPlanner>(std::move(s.trajectory), s.first_step, spec.name);
 }
 
+// A config path from methods.yaml: absolute, or relative to the repository root.
+std::filesystem::path resolve_config(const std::string& p) {
+  const std::filesystem::path path(p);
+  if (path.is_absolute()) return path;
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec)) return path;
+  return source_repo_root() / path;
+}
+
 Registries& registries() {
   static Registries r = [] {
     Registries x;
@@ -45,6 +59,34 @@ Registries& registries() {
     x.planners["solution_replay"] = make_solution_replay;
     x.predictors["none"] = [](const MethodSpec&, const MethodContext&) { return std::unique_ptr<core::Predictor>(); };
     x.risks["none"] = [](const MethodSpec&, const MethodContext&) { return std::unique_ptr<core::RiskModel>(); };
+    // The sampling planner (config: the method's `planner_config` YAML, else the defaults).
+    x.planners["sampling"] = [](const MethodSpec& spec, const MethodContext&) -> std::unique_ptr<core::TrajectoryPlanner> {
+      if (const auto it = spec.params.find("planner_config"); it != spec.params.end()) {
+        return planning::make_sampling_planner_from_file(resolve_config(it->second).string());
+      }
+      return std::make_unique<planning::SamplingPlanner>();
+    };
+    // Every risk model of uap_risk by its name (config: the method's `risk_config` YAML, else the defaults).
+    for (const std::string& name : risk::risk_model_names()) {
+      x.risks[name] = [name](const MethodSpec& spec, const MethodContext&) -> std::unique_ptr<core::RiskModel> {
+        risk::RiskParameters params;
+        if (const auto it = spec.params.find("risk_config"); it != spec.params.end()) {
+          params = risk::load_risk_parameters(resolve_config(it->second).string());
+        }
+        return risk::make_risk_model(name, params);
+      };
+    }
+    x.predictors["cv"] = [](const MethodSpec&, const MethodContext&) -> std::unique_ptr<core::Predictor> {
+      return std::make_unique<prediction::ConstantVelocityPredictor>();
+    };
+    x.predictors["oracle"] = [](const MethodSpec& spec, const MethodContext& ctx) -> std::unique_ptr<core::Predictor> {
+      if (ctx.scenario == nullptr) throw std::runtime_error("method " + spec.name + ": the oracle needs the scenario");
+      core::Mat2 cov = OraclePredictor::default_covariance();
+      if (const auto it = spec.params.find("oracle_variance_m2"); it != spec.params.end()) {
+        cov = core::Mat2::Identity() * std::stod(it->second);
+      }
+      return std::make_unique<OraclePredictor>(*ctx.scenario, cov);
+    };
     return x;
   }();
   return r;
@@ -150,6 +192,7 @@ MethodInstance instantiate(const MethodSpec& spec, const MethodContext& context,
   m.planner = p->second(spec, context);
   m.predictor = pr->second(spec, context);
   m.risk = rk->second(spec, context);
+  if (const auto gt = r.risks.find("ground_truth"); gt != r.risks.end()) m.ground_truth_risk = gt->second(spec, context);
   return m;
 }
 

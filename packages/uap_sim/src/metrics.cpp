@@ -124,6 +124,10 @@ std::vector<Summary> summarize(const std::vector<ScenarioResult>& results, const
       ++s.errors;
       continue;
     }
+    if (r.outcome == "skipped") {
+      ++s.skipped;
+      continue;
+    }
     ++s.n;
     if (r.outcome == "success") ++s.success;
     else if (r.outcome == "late") ++s.late;
@@ -250,6 +254,7 @@ nlohmann::json summary_json(const std::vector<Summary>& summaries) {
                     {"perception", s.perception},
                     {"n", s.n},
                     {"errors", s.errors},
+                    {"skipped", s.skipped},
                     {"success", s.success},
                     {"late", s.late},
                     {"collision", s.collision},
@@ -288,6 +293,13 @@ void write_summary_markdown(std::ostream& out, const std::vector<Summary>& summa
   if (errors) {
     out << "\nRuns that could not be evaluated (outcome `error`, excluded from n):";
     for (const auto& s : summaries) out << " " << s.method << ": " << s.errors << ";";
+    out << "\n";
+  }
+  bool skipped = false;
+  for (const auto& s : summaries) skipped = skipped || s.skipped > 0;
+  if (skipped) {
+    out << "\nScenarios skipped (no planning problem or no route; excluded from n, reasons in results.csv):";
+    for (const auto& s : summaries) out << " " << s.method << ": " << s.skipped << ";";
     out << "\n";
   }
   out << "\nSR: success inside the goal's time interval; SR incl. late: also reached after it; CR: collision or "

@@ -5,10 +5,12 @@
 
 #include <cairomm/context.h>
 #include <cairomm/surface.h>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <set>
 #include <stdexcept>
 #include <unistd.h>
@@ -53,6 +55,69 @@ void save_png(const Cairo::RefPtr<Cairo::ImageSurface>& surface, const std::file
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
   if (ec) throw std::runtime_error(file.string() + ": cannot rename the temporary PNG into place");
+}
+
+void polyline(const Ctx& cr, const View& v, const core::Trajectory& t) {
+  for (std::size_t i = 0; i < t.states.size(); ++i) {
+    if (i == 0) cr->move_to(v.px(t.states[i].x), v.py(t.states[i].y));
+    else cr->line_to(v.px(t.states[i].x), v.py(t.states[i].y));
+  }
+}
+
+// Predicted Gaussians (2-sigma ellipses every 5th step, member x mode), the candidates coloured by
+// tier (valid green, collision check failed orange, off road purple, infeasible grey; emergency
+// dashed) and the chosen trajectory (black).
+void draw_snapshot(const Ctx& cr, const View& v, const StepSnapshot& snap) {
+  for (const auto& op : snap.predictions.obstacles) {
+    for (int m = 0; m < op.members(); ++m) {
+      for (int k = 0; k < op.modes(); ++k) {
+        const double w = op.weight(m, k);
+        for (int t = 4; t < op.steps(); t += 5) {
+          const auto& g = op.at(m, k, t);
+          const Eigen::SelfAdjointEigenSolver<core::Mat2> es(g.cov);
+          if (es.info() != Eigen::Success) continue;
+          const core::Vec2 ev = es.eigenvalues().cwiseMax(0.0).cwiseSqrt() * 2.0;
+          const core::Vec2 axis = es.eigenvectors().col(1);
+          cr->save();
+          cr->translate(v.px(g.mean.x()), v.py(g.mean.y()));
+          cr->rotate(-std::atan2(axis.y(), axis.x()));
+          cr->scale(std::max(ev(1) * v.scale, 1.0), std::max(ev(0) * v.scale, 1.0));
+          cr->arc(0, 0, 1.0, 0, 2 * std::numbers::pi);
+          cr->restore();
+          cr->set_source_rgba(0.95, 0.5, 0.05, 0.12 + 0.3 * w);
+          cr->fill();
+        }
+        cr->set_source_rgba(0.9, 0.45, 0.0, 0.4 + 0.5 * w);
+        cr->set_line_width(1.0);
+        for (int t = 0; t < op.steps(); ++t) {
+          const auto& g = op.at(m, k, t);
+          if (t == 0) cr->move_to(v.px(g.mean.x()), v.py(g.mean.y()));
+          else cr->line_to(v.px(g.mean.x()), v.py(g.mean.y()));
+        }
+        cr->stroke();
+      }
+    }
+  }
+  for (const auto& c : snap.plan.candidates) {
+    switch (c.tier) {
+      case core::CandidateTier::valid: cr->set_source_rgba(0.1, 0.65, 0.2, 0.55); break;
+      case core::CandidateTier::collision_check_failed: cr->set_source_rgba(0.95, 0.55, 0.0, 0.55); break;
+      case core::CandidateTier::off_road: cr->set_source_rgba(0.6, 0.2, 0.7, 0.35); break;
+      case core::CandidateTier::infeasible: cr->set_source_rgba(0.55, 0.55, 0.55, 0.3); break;
+    }
+    if (c.emergency) {
+      const std::vector<double> dash{4.0, 3.0};
+      cr->set_dash(dash, 0.0);
+    }
+    cr->set_line_width(0.8);
+    polyline(cr, v, c.trajectory);
+    cr->stroke();
+    cr->unset_dash();
+  }
+  cr->set_source_rgb(0, 0, 0);
+  cr->set_line_width(2.5);
+  polyline(cr, v, snap.plan.trajectory);
+  cr->stroke();
 }
 
 void draw_frame(const scenario::Scenario& sc, const SimulationResult& res, std::size_t idx,
@@ -104,6 +169,7 @@ void draw_frame(const scenario::Scenario& sc, const SimulationResult& res, std::
       cr->stroke();
     }
   }
+  if (rec.snapshot) draw_snapshot(cr, v, *rec.snapshot);
   // Driven path so far, then the ego.
   cr->set_source_rgb(0.85, 0.2, 0.2);
   cr->set_line_width(1.5);
@@ -128,6 +194,12 @@ void draw_frame(const scenario::Scenario& sc, const SimulationResult& res, std::
     text(cr, 10, 66, buf, 14);
   }
   text(cr, 10, o.height_px - 12.0, "red: ego · blue: perceived obstacle · light grey: not perceived · green: goal", 12);
+  if (rec.snapshot) {
+    text(cr, 10, o.height_px - 30.0,
+         "candidates: green valid · orange collision check failed · purple off road · grey infeasible · dashed emergency;"
+         " black: chosen; orange ellipses: predicted 2-sigma",
+         12);
+  }
   save_png(surface, file);
 }
 

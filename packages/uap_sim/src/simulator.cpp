@@ -197,8 +197,8 @@ ClosedLoop::Check ClosedLoop::check(const core::State& ego, int step) const {
 }
 
 SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predictor* predictor,
-                                 const core::RiskModel* risk, const PerceptionConfig& perception_config,
-                                 const StepObserver& observer) const {
+                                 core::RiskModel* risk, const PerceptionConfig& perception_config,
+                                 const StepObserver& observer, const GroundTruthRisk* ground_truth) const {
   SimulationResult res;
   res.limit_step = limit_step_;
   const double dt = scenario_->dt;
@@ -276,6 +276,13 @@ SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predict
     for (const auto& o : observed) rec.observed_ids.push_back(o.id);
     if (risk != nullptr && !plan.trajectory.empty()) {
       rec.risk_prediction = risk->evaluate(plan.trajectory, config_.vehicle, predictions).total;
+    }
+    if (ground_truth != nullptr && ground_truth->model != nullptr && ground_truth->futures && !plan.trajectory.empty()) {
+      const core::PredictionSet truth = ground_truth->futures(ego.t_s, config_.horizon_steps, dt);
+      rec.risk_ground_truth = ground_truth->model->evaluate(plan.trajectory, config_.vehicle, truth).total;
+    }
+    if (config_.record_plans_every > 0 && (k - first_step_) % config_.record_plans_every == 0) {
+      rec.snapshot = std::make_shared<const StepSnapshot>(StepSnapshot{predictions, plan});
     }
     res.plan_ms.push_back(ms);
     res.steps.push_back(rec);

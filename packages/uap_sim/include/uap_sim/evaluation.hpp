@@ -43,10 +43,12 @@ struct EvaluationOutput {
 };
 
 /// Runs one scenario file with one method. Failures to load or instantiate become outcome "error".
+/// `record_plans_every` > 0 keeps plans and predictions in `full` for renders (SimulationConfig).
 [[nodiscard]] ScenarioResult evaluate_one(const std::filesystem::path& file, const MethodSpec& method,
                                           const std::string& planner, const PerceptionConfig& perception,
                                           std::vector<StepTime>* steps = nullptr,
-                                          SimulationResult* full = nullptr, const StepObserver& observer = {});
+                                          SimulationResult* full = nullptr, const StepObserver& observer = {},
+                                          int record_plans_every = 0);
 
 /// Runs everything; with jobs > 1 forks that many worker processes. Throws std::runtime_error on
 /// bad input (unknown method or preset, unreadable methods file).

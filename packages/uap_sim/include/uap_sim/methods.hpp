@@ -38,6 +38,8 @@ struct MethodInstance {
   std::unique_ptr<core::TrajectoryPlanner> planner;
   std::unique_ptr<core::Predictor> predictor;  ///< null for "none"
   std::unique_ptr<core::RiskModel> risk;       ///< null for "none"
+  /// The "ground_truth" risk type when registered (for the risk (ground truth) curve), else null.
+  std::unique_ptr<core::RiskModel> ground_truth_risk;
 };
 
 using PlannerFactory = std::function<std::unique_ptr<core::TrajectoryPlanner>(const MethodSpec&, const MethodContext&)>;

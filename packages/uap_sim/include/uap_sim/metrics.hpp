@@ -46,8 +46,9 @@ struct Summary {
   std::string method;
   std::string planner;
   std::string perception;
-  int n = 0;                 ///< runs with an outcome (errors excluded)
+  int n = 0;                 ///< runs with an outcome (errors and skipped excluded)
   int errors = 0;
+  int skipped = 0;           ///< scenarios the method cannot run (no planning problem, no route)
   int success = 0, late = 0, collision = 0, off_road = 0, timeout = 0;
   double sr = 0.0;           ///< success / n
   double sr_incl_late = 0.0; ///< (success + late) / n, the paper framework's SR

@@ -31,6 +31,20 @@ struct SimulationConfig {
   int extra_steps = 20;             ///< timeout this many steps after the goal's end step (2 s)
   int horizon_steps = 30;           ///< prediction horizon handed to the predictor
   bool stop_at_traffic_end = true;  ///< also time out at the end of the recorded traffic (never before the goal's end)
+  int record_plans_every = 0;       ///< keep the plan (candidates) and predictions every this many steps (0: never), for renders
+};
+
+/// What the planner saw and returned at a step (kept only where SimulationConfig asks).
+struct StepSnapshot {
+  core::PredictionSet predictions;
+  core::PlanResult plan;
+};
+
+/// "Risk (ground truth)": the chosen plan against the obstacles' real futures.
+struct GroundTruthRisk {
+  const core::RiskModel* model = nullptr;  ///< e.g. uap_risk's ground_truth model
+  /// Ground-truth futures of every obstacle from time t0 over the horizon.
+  std::function<core::PredictionSet(double t0_s, int horizon_steps, double dt_s)> futures;
 };
 
 /// What happened at one executed step (the state the ego is in at `step`).
@@ -44,6 +58,7 @@ struct StepRecord {
   std::vector<int> observed_ids;
   double risk_prediction = -1.0;    ///< risk of the chosen plan against the prediction; -1 = not computed
   double risk_ground_truth = -1.0;  ///< risk against the true futures; -1 = not computed
+  std::shared_ptr<const StepSnapshot> snapshot;  ///< see SimulationConfig::record_plans_every
 };
 
 struct SimulationResult {
@@ -79,8 +94,8 @@ class ClosedLoop {
   /// One closed-loop run. `predictor` and `risk` may be null (then the planner gets an empty
   /// PredictionSet and no risk model).
   [[nodiscard]] SimulationResult run(core::TrajectoryPlanner& planner, core::Predictor* predictor,
-                                     const core::RiskModel* risk, const PerceptionConfig& perception,
-                                     const StepObserver& observer = {}) const;
+                                     core::RiskModel* risk, const PerceptionConfig& perception,
+                                     const StepObserver& observer = {}, const GroundTruthRisk* ground_truth = nullptr) const;
 
   /// Ground truth at a step: every obstacle with a state then (static ones always).
   [[nodiscard]] const std::vector<WorldObstacle>& world_at(int step) const;

@@ -1,0 +1,14 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>uap_prediction</name>
+  <version>0.1.0</version>
+  <description>Predictors behind uap_core's Predictor interface: the constant-velocity baseline (CV); the LibTorch network comes with the prediction issue.</description>
+  <maintainer email="dev@uap.invalid">UAP developers</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>cmake</buildtool_depend>
+  <depend>uap_core</depend>
+  <test_depend>gtest</test_depend>
+  <export>
+    <build_type>cmake</build_type>
+  </export>
+</package>

@@ -1,0 +1,92 @@
+// The first closed-loop methods (issue: sampling planner): cv and oracle on freshly generated
+// scenarios through the whole product (generator -> methods.yaml -> predictor -> risk -> planner ->
+// closed loop -> metrics). Prints both tables; the oracle must reach SR >= 0.95 (below that the
+// planner, not the prediction, fails).
+#include "uap_sim/evaluation.hpp"
+#include "uap_sim/generator.hpp"
+#include "uap_sim/methods.hpp"
+#include "uap_sim/metrics.hpp"
+#include "uap_sim/oracle.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+namespace sim = uap::sim;
+
+namespace {
+
+fs::path methods_file() { return fs::path(UAP_REPO_ROOT) / "scenarios/experiments/methods.yaml"; }
+
+}  // namespace
+
+TEST(Methods, CvAndOracleAreDefinedWithTheSamplingPlanner) {
+  const auto reg = sim::MethodRegistry::load(methods_file());
+  for (const char* name : {"cv", "oracle"}) {
+    const auto& m = reg.spec(name);
+    EXPECT_EQ(m.planner, "sampling") << name;
+    EXPECT_EQ(m.risk, "sau") << name;
+  }
+  EXPECT_EQ(reg.spec("cv").predictor, "cv");
+  EXPECT_EQ(reg.spec("oracle").predictor, "oracle");
+}
+
+TEST(Methods, OracleReturnsTheRecordedFuture) {
+  const auto g = sim::generate_scenario(sim::ScenarioKind::highway, 77, "ZAM_UAPTest-1_1_T-1");
+  const auto& sc = g.scenario;
+  sim::OraclePredictor oracle(sc);
+  const auto set = oracle.predict_all(1.0, 30, 0.1);
+  ASSERT_FALSE(set.obstacles.empty());
+  for (const auto& p : set.obstacles) {
+    const auto* o = &*std::find_if(sc.obstacles.begin(), sc.obstacles.end(), [&](const auto& x) { return x.id == p.obstacle_id(); });
+    for (int t = 0; t < 30; ++t) {
+      const auto s = o->state_at(11 + t);
+      if (!s) break;
+      EXPECT_NEAR((p.at(0, 0, t).mean - s->position).norm(), 0.0, 1e-12);
+    }
+  }
+}
+
+TEST(Methods, OracleReachesSr95OnFreshScenariosAndTablesArePrinted) {
+  const fs::path dir = fs::temp_directory_path() / ("uap_methods_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  sim::DatasetRequest gen;
+  gen.out = dir;
+  gen.count = 200;
+  gen.seed = 90210;  // not the default suite's seed
+  gen.jobs = 2;
+  (void)sim::generate_dataset(gen, nullptr);
+
+  sim::EvaluationRequest req;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const auto name = e.path().filename().string();
+    if (e.path().extension() == ".xml" && name.find(".solution.") == std::string::npos) req.scenarios.push_back(e.path());
+  }
+  std::sort(req.scenarios.begin(), req.scenarios.end());
+  ASSERT_EQ(req.scenarios.size(), 200u);
+  req.methods = {"cv", "oracle"};
+  req.jobs = 2;
+  req.methods_file = methods_file();
+  req.progress = false;
+  const auto out = sim::evaluate(req, std::cerr);
+  const auto summaries = sim::summarize(out.results, out.steps);
+  std::ostringstream table;
+  sim::write_summary_markdown(table, summaries);
+  std::cout << "\n" << table.str() << "\n";
+  for (const auto& r : out.results) {
+    if (r.outcome != "success") std::cout << r.method << " " << r.file << ": " << r.outcome << " at step " << r.outcome_step << "\n";
+  }
+  ASSERT_EQ(summaries.size(), 2u);
+  for (const auto& s : summaries) {
+    EXPECT_EQ(s.errors, 0) << s.method;
+    if (s.method == "oracle") {
+      EXPECT_GE(s.sr, 0.95) << "the oracle knows the future: failures are the planner's";
+    }
+  }
+  fs::remove_all(dir);
+}
