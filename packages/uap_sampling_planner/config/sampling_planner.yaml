@@ -36,6 +36,9 @@ sampling_planner:
     boundary_harm_c: -4.591         # ignore-angle logistic intercept [1]
     boundary_harm_k: 0.185          # ignore-angle logistic slope [1/(m/s)]
     target_max_speed_mps: 30.0      # cap of the speed needed to reach the goal [m/s]
+    goal_lateral_lead_m: 30.0       # C_g aims at a goal beside the path from max(lead_m, lead_s * v) before it [m]
+    goal_lateral_lead_s: 4.0        # [s]
+    goal_lateral_margin_m: 0.5      # keep d = 0 when it is this far inside the goal's lateral range, else aim at its middle [m]
     no_goal_speed_mps: 13.9         # desired speed without a goal time window [m/s]
   selection:
     min_passing_tier: collision_check_failed  # worst tier the normal selection may pick (valid | collision_check_failed | off_road)

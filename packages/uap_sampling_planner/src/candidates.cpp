@@ -201,7 +201,7 @@ void CandidateGenerator::lateral(const FrenetStart& start, const core::State& eg
       f.d_prime = d_dot / sd;
       f.d_pprime = (d_ddot - f.d_prime * l.s_ddot) / (sd * sd);
     }
-    sum_abs_d += std::abs(f.d);
+    sum_abs_d += std::abs(f.d - offset_reference(f.s));
     auto& st = states[static_cast<std::size_t>(k)];
     const bool converted = frenet_to_cartesian(frames_[static_cast<std::size_t>(k)], f, ego.t_s + k * dt, st,
                                                headings != nullptr ? headings + k : nullptr);
@@ -217,7 +217,7 @@ void CandidateGenerator::lateral(const FrenetStart& start, const core::State& eg
         if (j > k) h.v = h.a = 0.0;  // held in place: not a motion anyone executes
         if (headings != nullptr) headings[j] = headings[k - 1];
       }
-      sum_abs_d += std::abs(f.d) * (steps_ - k);
+      sum_abs_d += std::abs(f.d - offset_reference(f.s)) * (steps_ - k);
       break;
     }
   }
@@ -230,6 +230,17 @@ void CandidateGenerator::generate(const core::ReferencePath& reference, const Fr
                                   std::vector<CandidateInfo>& info, const FeasibilityLimits* limits,
                                   std::vector<core::Vec2>* headings) {
   limits_ = limits;
+  goal_d_ = 0.0;
+  goal_lead_s_ = std::numeric_limits<double>::infinity();
+  if (goal.lateral_m && goal.lateral_m->hi >= goal.lateral_m->lo) {
+    // Aim at the goal's lateral range (centre inside it with a margin) from a lead distance before it.
+    // Keep to the path when it runs through the goal with a margin, else aim at the goal's middle.
+    const double lo = goal.lateral_m->lo, hi = goal.lateral_m->hi;
+    const double margin = std::min(config_.cost.goal_lateral_margin_m, 0.25 * (hi - lo));
+    goal_d_ = (lo + margin <= 0.0 && 0.0 <= hi - margin) ? 0.0 : 0.5 * (lo + hi);
+    goal_lead_s_ = goal.s_goal_m - std::max(config_.cost.goal_lateral_lead_m,
+                                            config_.cost.goal_lateral_lead_s * std::max(start.s_dot, 0.0));
+  }
   const std::size_t total = static_cast<std::size_t>(config_.primary_count() + config_.emergency_count());
   candidates.resize(total);
   info.resize(total);

@@ -45,6 +45,9 @@ void visit_fields(Config& c, F&& f) {
   f("cost", "boundary_harm_c", c.cost.boundary_harm_c);
   f("cost", "boundary_harm_k", c.cost.boundary_harm_k);
   f("cost", "target_max_speed_mps", c.cost.target_max_speed_mps);
+  f("cost", "goal_lateral_lead_m", c.cost.goal_lateral_lead_m);
+  f("cost", "goal_lateral_lead_s", c.cost.goal_lateral_lead_s);
+  f("cost", "goal_lateral_margin_m", c.cost.goal_lateral_margin_m);
   f("cost", "no_goal_speed_mps", c.cost.no_goal_speed_mps);
   f("selection", "min_passing_tier", c.selection.min_passing_tier);
   f("selection", "emergency_in_primary", c.selection.emergency_in_primary);
@@ -134,7 +137,10 @@ void SamplingPlannerConfig::validate() const {
                              std::pair{"cost.k_target", c.cost.k_target},
                              std::pair{"cost.k_global_path", c.cost.k_global_path},
                              std::pair{"cost.target_max_speed_mps", c.cost.target_max_speed_mps},
-                             std::pair{"cost.no_goal_speed_mps", c.cost.no_goal_speed_mps}}) {
+                             std::pair{"cost.no_goal_speed_mps", c.cost.no_goal_speed_mps},
+                             std::pair{"cost.goal_lateral_lead_m", c.cost.goal_lateral_lead_m},
+                             std::pair{"cost.goal_lateral_lead_s", c.cost.goal_lateral_lead_s},
+                             std::pair{"cost.goal_lateral_margin_m", c.cost.goal_lateral_margin_m}}) {
     if (v < 0.0) fail(k, v, "must be >= 0");
   }
   if (c.checks.boundary_group_steps < 1)

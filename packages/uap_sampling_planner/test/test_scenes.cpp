@@ -138,6 +138,29 @@ TEST(Scenes, EmptyRoadReachesTheGoalInItsWindowAtALegalSpeed) {
   std::cout << "[scene] empty road: goal at t=" << last.t_s << " s, v=" << last.v << " m/s\n";
 }
 
+TEST(Scenes, AGoalBesideThePathIsEnteredLaterally) {
+  // Two lanes (y in [-1.75, 5.25]); the reference path runs along the right one (y = 0) and the
+  // goal region covers only the left lane's centre, y in [2.8, 4.2], around x = 130.
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
+  scene.goal.s_goal_m = 150.0;  // x = 130
+  scene.goal.time_s = {8.0, 14.0};
+  scene.goal.lateral_m = core::Interval{2.8, 4.2};
+  SamplingPlanner planner;
+  const LoopRun run = simulate(planner, scene, start_state(0.0, 12.0), 300,
+                               [](const core::State& s) { return s.x + 20.0 >= 150.0; });
+  const core::State& last = run.executed.back();
+  ASSERT_GE(last.x + 20.0, 150.0) << "goal not reached";
+  EXPECT_GE(last.y, 2.8);
+  EXPECT_LE(last.y, 4.2);
+  // Without the lateral range the planner keeps to the path: the same run ends in the right lane.
+  scene.goal.lateral_m.reset();
+  SamplingPlanner plain;
+  const LoopRun straight = simulate(plain, scene, start_state(0.0, 12.0), 300,
+                                    [](const core::State& s) { return s.x + 20.0 >= 150.0; });
+  EXPECT_LT(std::abs(straight.executed.back().y), 0.5);
+}
+
 TEST(Scenes, RoadNarrowerThanTheCarGivesAnEmergencyTrajectory) {
   Scene scene;
   scene.drivable = testing::rectangle_area(-30.0, 400.0, -0.6, 0.6);  // 1.2 m < 1.61 m

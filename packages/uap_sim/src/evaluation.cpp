@@ -156,6 +156,12 @@ ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, cons
     SimulationConfig config;
     config.record_plans_every = record_plans_every;
     ClosedLoop loop(sc, pp.id, config);
+    // A start no planner can change: the scenario is not a planning task for this product.
+    const ClosedLoop::Check start = loop.check(initial_ego_state(sc, pp), loop.first_step());
+    if (start.collision) {
+      throw Skipped(file.string() + ": the initial state already overlaps obstacle " + std::to_string(start.obstacle_id));
+    }
+    if (start.off_road) throw Skipped(file.string() + ": the initial footprint already leaves the drivable area");
     if (loop.reference() == nullptr && r.planner != "solution_replay") {
       throw Skipped(file.string() + ": no route from the initial state to the goal (planning problem " +
                     std::to_string(pp.id) + ")");

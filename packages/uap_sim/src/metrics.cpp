@@ -298,7 +298,7 @@ void write_summary_markdown(std::ostream& out, const std::vector<Summary>& summa
   bool skipped = false;
   for (const auto& s : summaries) skipped = skipped || s.skipped > 0;
   if (skipped) {
-    out << "\nScenarios skipped (no planning problem or no route; excluded from n, reasons in results.csv):";
+    out << "\nScenarios skipped (no planning problem, an initial state in collision or off the road, or no route; excluded from n, reasons in results.csv):";
     for (const auto& s : summaries) out << " " << s.method << ": " << s.skipped << ";";
     out << "\n";
   }

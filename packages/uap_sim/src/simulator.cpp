@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <variant>
 
@@ -77,6 +78,20 @@ core::PlanningGoal planning_goal(const scenario::Scenario& sc, const scenario::P
       g.s_goal_m = reference->to_frenet(c).s;
     } catch (const std::exception&) {
       // goal centre outside the frame: keep the end of the path
+    }
+    // The lateral range the goal shape covers around its arc length (it may lie beside the path).
+    if (!gs.position->shapes.empty()) {
+      try {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const auto& v : scenario::shape_polygon(gs.position->shapes.front(), core::Vec2::Zero(), 0.0)) {
+          const double d = reference->to_frenet(v, g.s_goal_m).d;
+          lo = std::min(lo, d);
+          hi = std::max(hi, d);
+        }
+        if (lo <= hi) g.lateral_m = core::Interval{lo, hi};
+      } catch (const std::exception&) {
+        // a corner outside the frame: no lateral range
+      }
     }
   }
   return g;

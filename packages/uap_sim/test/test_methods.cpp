@@ -2,11 +2,14 @@
 // scenarios through the whole product (generator -> methods.yaml -> predictor -> risk -> planner ->
 // closed loop -> metrics). Prints both tables; the oracle must reach SR >= 0.95 (below that the
 // planner, not the prediction, fails).
+#include "uap_scenario/io.hpp"
 #include "uap_sim/evaluation.hpp"
 #include "uap_sim/generator.hpp"
 #include "uap_sim/methods.hpp"
 #include "uap_sim/metrics.hpp"
 #include "uap_sim/oracle.hpp"
+#include "uap_sim/perception.hpp"
+
 
 #include <gtest/gtest.h>
 
@@ -89,4 +92,21 @@ TEST(Methods, OracleReachesSr95OnFreshScenariosAndTablesArePrinted) {
     }
   }
   fs::remove_all(dir);
+}
+
+TEST(Methods, AStartInCollisionIsSkippedWithItsReason) {
+  auto g = sim::generate_scenario(sim::ScenarioKind::highway, 78, "ZAM_UAPTest-2_1_T-1");
+  auto& sc = g.scenario;
+  ASSERT_FALSE(sc.obstacles.empty());
+  auto& o = sc.obstacles.front();
+  o.initial_state->time_step = sc.planning_problems.front().initial_state.time_step;
+  o.initial_state->position = sc.planning_problems.front().initial_state.position;
+  o.trajectory.clear();
+  const fs::path file = fs::temp_directory_path() / ("uap_skip_" + std::to_string(::getpid()) + ".xml");
+  uap::scenario::write_scenario(sc, file);
+  const auto reg = sim::MethodRegistry::load(methods_file());
+  const auto r = sim::evaluate_one(file, reg.spec("cv"), "", sim::perception_preset("ideal"));
+  EXPECT_EQ(r.outcome, "skipped");
+  EXPECT_NE(r.error.find("overlaps obstacle " + std::to_string(o.id)), std::string::npos) << r.error;
+  fs::remove(file);
 }

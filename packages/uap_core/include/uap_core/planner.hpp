@@ -28,6 +28,9 @@ struct PlanningGoal {
   double s_goal_m = 0.0;             ///< arc length of the goal region's entry on the reference path
   Interval time_s;                   ///< time window in which the goal must be reached
   std::optional<Interval> velocity;  ///< goal velocity interval, when given
+  /// Lateral offsets [m] the goal region covers on the reference path (shape goals beside the
+  /// route's centre line); absent when the region is centred on it or unknown.
+  std::optional<Interval> lateral_m;
 };
 
 struct PlanningContext {

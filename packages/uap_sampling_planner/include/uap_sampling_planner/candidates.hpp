@@ -10,6 +10,7 @@
 #include "uap_core/planner.hpp"
 #include "uap_core/reference_path.hpp"
 
+#include <limits>
 #include <vector>
 
 namespace uap::planning {
@@ -104,8 +105,16 @@ class CandidateGenerator {
   void lateral(const FrenetStart& start, const core::State& ego, double d_target_m, bool lateral_over_s,
                core::Candidate& out, CandidateInfo& info, core::Vec2* headings) const;
 
+  /// The lateral offset C_g measures against at arc length s: 0, or near a goal beside the path
+  /// the middle of the goal's lateral range.
+  [[nodiscard]] double offset_reference(double s) const {
+    return s >= goal_lead_s_ ? goal_d_ : 0.0;
+  }
+
   SamplingPlannerConfig config_;
   const FeasibilityLimits* limits_ = nullptr;  // set during generate()
+  double goal_d_ = 0.0;                                       // set during generate()
+  double goal_lead_s_ = std::numeric_limits<double>::infinity();  // s from which goal_d_ applies
   int steps_ = 0;
   std::vector<double> lateral_;
   std::vector<double> velocities_;

@@ -56,6 +56,11 @@ struct CostConfig {
   double boundary_harm_k = 0.185;  ///< logistic slope [1/(m/s)]
   double target_max_speed_mps = 30.0;  ///< cap of the speed needed to reach the goal
   double no_goal_speed_mps = 13.9;     ///< desired speed when the context has no goal window
+  /// C_g measures |d - d_goal| instead of |d| from this far before a goal that lies beside the
+  /// reference path: max(goal_lateral_lead_m, goal_lateral_lead_s * speed).
+  double goal_lateral_lead_m = 30.0;
+  double goal_lateral_lead_s = 4.0;
+  double goal_lateral_margin_m = 0.5;  ///< the path counts as through the goal when 0 is this far inside its range (else aim at its middle)
 };
 
 struct SelectionConfig {
