@@ -102,6 +102,17 @@ double ObstaclePrediction::heading(int m, int k, int t) const {
   return heading(m, k, 0);
 }
 
+const char* covariance_problem(const Mat2& cov) {
+  if (!cov.allFinite()) return "is not finite";
+  const double scale = std::max(1.0, cov.cwiseAbs().maxCoeff());
+  if (std::abs(cov(0, 1) - cov(1, 0)) > kCovTol * scale) return "is not symmetric";
+  // Strictly positive definite: the collision probability whitens with Sigma^-1/2. Deterministic
+  // predictors fill default_deterministic_covariance(), never a zero matrix.
+  const double det = cov(0, 0) * cov(1, 1) - cov(0, 1) * cov(1, 0);
+  if (cov(0, 0) <= 0.0 || cov(1, 1) <= 0.0 || det <= kCovTol * scale * scale) return "is not positive definite";
+  return nullptr;
+}
+
 void ObstaclePrediction::validate() const {
   const std::string id = std::to_string(obstacle_id_);
   if (!std::isfinite(length_m_) || !std::isfinite(width_m_) || length_m_ < 0.0 || width_m_ < 0.0) {
@@ -130,21 +141,12 @@ void ObstaclePrediction::validate() const {
     for (int k = 0; k < modes_; ++k) {
       for (int t = 0; t < steps_; ++t) {
         const Gaussian2& g = at(m, k, t);
-        if (!g.mean.allFinite() || !g.cov.allFinite()) {
-          throw std::invalid_argument("ObstaclePrediction: " + where(obstacle_id_, m, k, t) +
-                                      " has a non-finite mean or covariance");
+        if (!g.mean.allFinite()) {
+          throw std::invalid_argument("ObstaclePrediction: " + where(obstacle_id_, m, k, t) + " has a non-finite mean");
         }
-        const double scale = std::max(1.0, g.cov.cwiseAbs().maxCoeff());
-        if (std::abs(g.cov(0, 1) - g.cov(1, 0)) > kCovTol * scale) {
-          throw std::invalid_argument("ObstaclePrediction: " + where(obstacle_id_, m, k, t) +
-                                      " has a non-symmetric covariance");
-        }
-        // Strictly positive definite: the collision probability whitens with Sigma^-1/2. Deterministic
-        // predictors fill default_deterministic_covariance(), never a zero matrix.
-        const double det = g.cov(0, 0) * g.cov(1, 1) - g.cov(0, 1) * g.cov(1, 0);
-        if (g.cov(0, 0) <= 0.0 || g.cov(1, 1) <= 0.0 || det <= kCovTol * scale * scale) {
-          throw std::invalid_argument("ObstaclePrediction: " + where(obstacle_id_, m, k, t) +
-                                      " has a covariance that is not positive definite");
+        if (const char* problem = covariance_problem(g.cov)) {
+          throw std::invalid_argument("ObstaclePrediction: " + where(obstacle_id_, m, k, t) + " has a covariance that " +
+                                      problem);
         }
       }
     }

@@ -1,8 +1,6 @@
 // The constant-velocity baseline predictor.
 #include "uap_prediction/constant_velocity.hpp"
 
-#include <Eigen/Cholesky>
-
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -10,10 +8,8 @@
 namespace uap::prediction {
 
 ConstantVelocityPredictor::ConstantVelocityPredictor(core::Mat2 covariance) : covariance_(covariance) {
-  const Eigen::LLT<core::Mat2> llt(covariance_);
-  if (!covariance_.allFinite() || std::abs(covariance_(0, 1) - covariance_(1, 0)) > 1e-12 ||
-      llt.info() != Eigen::Success) {
-    throw std::invalid_argument("ConstantVelocityPredictor: the covariance must be symmetric positive definite");
+  if (const char* problem = core::covariance_problem(covariance_)) {
+    throw std::invalid_argument(std::string("ConstantVelocityPredictor: the covariance ") + problem);
   }
 }
 

@@ -66,12 +66,8 @@ core::Mat2 covariance(const json& v, const std::string& path) {
       c(static_cast<int>(i), static_cast<int>(j)) = number(v[i][j], index(index(path, i), j));
     }
   }
-  const double scale = std::max(1.0, c.cwiseAbs().maxCoeff());
-  if (std::abs(c(0, 1) - c(1, 0)) > 1e-9 * scale) fail(path, "not symmetric");
-  // The tolerance of core::ObstaclePrediction::validate(): strictly positive definite.
-  if (!(c(0, 0) > 0.0) || !(c(1, 1) > 0.0) || !(c(0, 0) * c(1, 1) - c(0, 1) * c(1, 0) > 1e-9 * scale * scale)) {
-    fail(path, "not positive definite");
-  }
+  // The test of core::ObstaclePrediction::validate(): symmetric, strictly positive definite.
+  if (const char* problem = core::covariance_problem(c)) fail(path, std::string(problem).substr(3));  // "is not ..."
   return c;
 }
 

@@ -1,10 +1,9 @@
 // The oracle predictor: recorded futures with a small fixed covariance.
 #include "uap_sim/oracle.hpp"
 
-#include <Eigen/Cholesky>
-
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace uap::sim {
 
@@ -12,10 +11,8 @@ core::Mat2 OraclePredictor::default_covariance() { return core::Mat2::Identity()
 
 OraclePredictor::OraclePredictor(const scenario::Scenario& scenario, core::Mat2 covariance)
     : scenario_(&scenario), covariance_(covariance) {
-  const Eigen::LLT<core::Mat2> llt(covariance_);
-  if (!covariance_.allFinite() || std::abs(covariance_(0, 1) - covariance_(1, 0)) > 1e-12 ||
-      llt.info() != Eigen::Success) {
-    throw std::invalid_argument("OraclePredictor: the covariance must be symmetric positive definite");
+  if (const char* problem = core::covariance_problem(covariance_)) {
+    throw std::invalid_argument(std::string("OraclePredictor: the covariance ") + problem);
   }
   for (const auto& o : scenario.obstacles) {
     if (o.role == scenario::ObstacleRole::dynamic_obstacle && o.initial_state) by_id_.emplace(o.id, &o);

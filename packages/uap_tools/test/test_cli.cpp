@@ -1,4 +1,5 @@
 // The `uap` binary end to end: exit codes, messages, JSON keys, pictures.
+#include "cli_run.hpp"
 #include "info.hpp"
 
 #include <gtest/gtest.h>
@@ -14,35 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int status = -1;
-  std::string out;  // stdout and stderr together
-};
-
-Outcome run(const std::string& args) {
-  const std::string cmd = std::string(UAP_BINARY) + " " + args + " 2>&1";
-  Outcome r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-Outcome run_stdout(const std::string& args) {
-  const std::string cmd = std::string(UAP_BINARY) + " " + args + " 2>/dev/null";
-  Outcome r;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using Outcome = uap::tools::testing::CliRun;
+using uap::tools::testing::run;
+Outcome run_stdout(const std::string& args) { return run(args, false); }
 
 fs::path temp_dir() {
   const fs::path d = fs::temp_directory_path() / ("uap_cli_test_" + std::to_string(::getpid()));

@@ -19,6 +19,10 @@ struct Gaussian2 {
 /// The fixed covariance deterministic predictors fill in (DESIGN §3): diag(0.1, 0.1) m^2.
 [[nodiscard]] Mat2 default_deterministic_covariance();
 
+/// What is wrong with a covariance, or nullptr when it is finite, symmetric and strictly positive
+/// definite (the test ObstaclePrediction::validate applies to every step).
+[[nodiscard]] const char* covariance_problem(const Mat2& cov);
+
 /// Prediction of one obstacle: members x modes x steps, step t at time t0 + (t+1) * dt.
 class ObstaclePrediction {
  public:
