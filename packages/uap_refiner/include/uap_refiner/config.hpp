@@ -1,0 +1,56 @@
+// RefinerConfig: every parameter of the Ipopt trajectory refiner (defaults here, documented in
+// config/refiner.yaml and the README) and its YAML loading.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+namespace uap::refiner {
+
+/// Weights of the NLP's cost (all per planned step; see the README's "Design").
+struct RefinerWeights {
+  double speed = 1.0;            ///< (v_k - v_des)^2 [1/(m/s)^2]
+  double lateral = 0.5;          ///< d_k^2, lateral offset from the reference path [1/m^2]
+  double jerk = 0.05;            ///< ((a_k - a_{k-1}) / dt)^2 [1/(m/s^3)^2]
+  double steering_rate = 2.0;    ///< (L (kappa_k - kappa_{k-1}) / dt)^2 ~ steering rate^2 [1/(rad/s)^2]
+  double acceleration = 0.01;    ///< a_k^2, keeps the inputs well-posed [1/(m/s^2)^2]
+  double curvature = 0.0;        ///< (L kappa_k)^2 [1]
+  double risk = 200.0;           ///< weight of the Gaussian risk potential [1]
+};
+
+/// The smooth risk term: for every obstacle, member m, mode k and step t,
+/// w[m][k] / M * h * exp(-1/2 r^T (Sigma + s^2 I)^-1 r), r = ego position - mean.
+struct RiskTermConfig {
+  bool enabled = true;
+  double inflation_m = 1.5;        ///< s, added isotropically to Sigma (ego and obstacle extent) [m]
+  double harm_c = -4.591;          ///< logistic intercept of the harm estimate (ignore-angle model)
+  double harm_k = 0.185;           ///< logistic slope of the harm estimate [1/(m/s)]
+  double harm_min = 0.05;          ///< floor of the harm estimate (slow / static encounters still repel)
+  double cutoff_m = 10.0;          ///< terms whose mean is farther than this from the warm start are dropped [m]
+};
+
+struct RefinerConfig {
+  int horizon_steps = 30;            ///< N, planned steps (states 0..N)
+  double dt_s = 0.1;                 ///< step of the planned trajectory [s]
+  double corridor_half_width_m = 3.5;   ///< lateral corridor |d| <= this along the reference path [m]
+  bool corridor_include_warm_start = true;  ///< widen the corridor where the warm start lies outside it
+  double max_lateral_acceleration_mps2 = 10.0;  ///< |kappa| v^2 limit; <= 0 disables
+  double max_speed_mps = 0.0;        ///< speed limit; 0 = the vehicle's v_max [m/s]
+  RefinerWeights weights;
+  RiskTermConfig risk;
+  /// Ipopt options file (third_party_configs/ipopt/ipopt.opt); empty = built-in defaults that
+  /// match that file. A relative path is taken relative to the working directory.
+  std::string ipopt_options_file;
+  int max_iter = 0;                  ///< Ipopt max_iter; 0 = the options file's (or built-in 60)
+  double max_cpu_time_s = 0.0;       ///< Ipopt max_cpu_time [s]; 0 = the options file's (or built-in 0.05)
+};
+
+/// Reads the keys present in `node` over the defaults; throws std::invalid_argument naming the key
+/// on an unknown key or a bad value.
+[[nodiscard]] RefinerConfig refiner_config_from_yaml(const YAML::Node& node);
+/// Loads a YAML file (the `refiner:` section when present, else the document root); throws
+/// std::invalid_argument naming the file.
+[[nodiscard]] RefinerConfig load_refiner_config(const std::string& path);
+
+}  // namespace uap::refiner

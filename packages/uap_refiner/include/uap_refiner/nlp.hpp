@@ -1,0 +1,89 @@
+// RefinerNlp: the Ipopt TNLP of a RefinerProblem. Variables per step k: (x, y, yaw, v, a, kappa),
+// the last step states only; Euler kinematic-bicycle dynamics as equality constraints; exact
+// gradient, Jacobian and Hessian of the Lagrangian.
+#pragma once
+
+#include "uap_refiner/problem.hpp"
+
+#include <coin/IpTNLP.hpp>
+
+#include <vector>
+
+namespace uap::refiner {
+
+class RefinerNlp : public Ipopt::TNLP {
+ public:
+  explicit RefinerNlp(RefinerProblem problem);
+
+  // variable / constraint layout
+  static constexpr int kVarsPerStep = 6;  // x, y, yaw, v, a, kappa
+  [[nodiscard]] int num_vars() const { return kVarsPerStep * problem_.N + 4; }
+  [[nodiscard]] int num_constraints() const { return 7 * problem_.N; }
+  [[nodiscard]] const RefinerProblem& problem() const { return problem_; }
+
+  /// Objective at a point (for tests and diagnostics).
+  [[nodiscard]] double objective(const double* z) const;
+
+  // results of the last solve
+  [[nodiscard]] Ipopt::SolverReturn status() const { return status_; }
+  [[nodiscard]] const std::vector<double>& solution() const { return solution_; }
+  [[nodiscard]] double final_objective() const { return final_objective_; }
+  [[nodiscard]] int iterations() const { return iterations_; }
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override;
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
+                       Ipopt::Number* g_l, Ipopt::Number* g_u) override;
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_L,
+                          Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) override;
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number& obj_value) override;
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number* grad_f) override;
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m, Ipopt::Number* g) override;
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m, Ipopt::Index nele_jac,
+                  Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override;
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor, Ipopt::Index m,
+              const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess, Ipopt::Index* iRow,
+              Ipopt::Index* jCol, Ipopt::Number* values) override;
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj_value,
+                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number mu, Ipopt::Number d_norm,
+                             Ipopt::Number regularization_size, Ipopt::Number alpha_du, Ipopt::Number alpha_pr,
+                             Ipopt::Index ls_trials, const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* z_L,
+                         const Ipopt::Number* z_U, Ipopt::Index m, const Ipopt::Number* g,
+                         const Ipopt::Number* lambda, Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
+                         Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+
+ private:
+  [[nodiscard]] int nnz_jac() const { return 21 * problem_.N; }
+  [[nodiscard]] int nnz_hess() const { return 21 * problem_.N + 10 + 2 * (problem_.N - 1); }
+
+  RefinerProblem problem_;
+  std::vector<std::vector<int>> risk_by_step_;  // indices into problem_.risk per step
+  Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
+  std::vector<double> solution_;
+  double final_objective_ = 0.0;
+  int iterations_ = 0;
+};
+
+}  // namespace uap::refiner
+
+#include <coin/IpIpoptApplication.hpp>
+
+#include <mutex>
+
+namespace uap::refiner {
+
+/// An initialised Ipopt application with the refiner's options: built-in defaults (the values of
+/// third_party_configs/ipopt/ipopt.opt), then `config.ipopt_options_file` when named, then
+/// config.max_iter / max_cpu_time_s when > 0. Throws std::invalid_argument when the file cannot
+/// be read or Ipopt rejects it.
+[[nodiscard]] Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt_application(const RefinerConfig& config);
+
+/// The process-wide lock every Ipopt solve holds (MUMPS in Ipopt 3.11 is not thread-safe).
+[[nodiscard]] std::mutex& ipopt_mutex();
+
+/// Ipopt's ApplicationReturnStatus by its enumerator name.
+[[nodiscard]] const char* to_string(Ipopt::ApplicationReturnStatus status);
+
+}  // namespace uap::refiner

@@ -1,0 +1,154 @@
+// Refiner: Ipopt application setup, the serialised solve, acceptance and fallback.
+#include "uap_refiner/refiner.hpp"
+
+#include "uap_refiner/nlp.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace uap::refiner {
+
+std::mutex& ipopt_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+const char* to_string(Ipopt::ApplicationReturnStatus status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
+    case Ipopt::Internal_Error: return "Internal_Error";
+  }
+  return "unknown";
+}
+
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt_application(const RefinerConfig& config) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Ipopt::SmartPtr<Ipopt::OptionsList> o = app->Options();
+  // built-in defaults = third_party_configs/ipopt/ipopt.opt (used when no file is named)
+  o->SetStringValue("hessian_approximation", "exact");
+  o->SetStringValue("linear_solver", "mumps");
+  o->SetStringValue("mu_strategy", "adaptive");
+  o->SetIntegerValue("max_iter", 60);
+  o->SetNumericValue("max_cpu_time", 0.05);
+  o->SetNumericValue("tol", 1e-6);
+  o->SetNumericValue("constr_viol_tol", 1e-6);
+  o->SetNumericValue("acceptable_tol", 1e-4);
+  o->SetIntegerValue("acceptable_iter", 5);
+  o->SetNumericValue("acceptable_constr_viol_tol", 1e-5);
+  o->SetIntegerValue("print_level", 0);
+  o->SetStringValue("sb", "yes");
+  // the file is read from a stream: Initialize(file) would announce it on stdout every solve, and
+  // Initialize() alone would read ./ipopt.opt of the working directory
+  const std::string& file = config.ipopt_options_file;
+  std::stringstream text;
+  if (!file.empty()) {
+    std::ifstream in(file);
+    if (!in.good()) throw std::invalid_argument("refiner: cannot read the Ipopt options file '" + file + "'");
+    // Ipopt lets an options file's values win over SetXValue: drop the lines of the caps
+    // refiner.yaml overrides so that its values apply
+    std::string line;
+    while (std::getline(in, line)) {
+      std::istringstream words(line);
+      std::string name;
+      words >> name;
+      if ((name == "max_iter" && config.max_iter > 0) || (name == "max_cpu_time" && config.max_cpu_time_s > 0.0)) {
+        continue;
+      }
+      text << line << '\n';
+    }
+  }
+  if (app->Initialize(text) != Ipopt::Solve_Succeeded) {
+    throw std::invalid_argument("refiner: Ipopt rejected the options file '" + file + "'");
+  }
+  if (config.max_iter > 0) o->SetIntegerValue("max_iter", config.max_iter);
+  if (config.max_cpu_time_s > 0.0) o->SetNumericValue("max_cpu_time", config.max_cpu_time_s);
+  return app;
+}
+
+struct Refiner::Solver {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+};
+
+Refiner::Refiner(RefinerConfig config) : config_(std::move(config)), solver_(std::make_shared<Solver>()) {
+  // fails at construction, not in the first planning cycle, on a bad options file
+  const std::lock_guard<std::mutex> lock(ipopt_mutex());
+  solver_->app = make_ipopt_application(config_);
+}
+
+RefineResult Refiner::refine(const core::PlanningContext& ctx, const core::Trajectory& warm_start,
+                             double desired_speed_mps, const Corridor* corridor) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  RefineResult r = solve(build_problem(ctx, warm_start, desired_speed_mps, config_, corridor), warm_start);
+  r.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+RefineResult Refiner::solve(const RefinerProblem& problem, const core::Trajectory& warm_start) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  RefineResult r;
+  Ipopt::SmartPtr<RefinerNlp> nlp = new RefinerNlp(problem);
+  Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
+  {
+    const std::lock_guard<std::mutex> lock(ipopt_mutex());
+    try {
+      status = solver_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+    } catch (const std::exception&) {
+      status = Ipopt::NonIpopt_Exception_Thrown;
+    } catch (const Ipopt::IpoptException&) {
+      status = Ipopt::Unrecoverable_Exception;
+    }
+  }
+  r.ipopt_status = to_string(status);
+  r.iterations = nlp->iterations();
+  r.objective = nlp->final_objective();
+  const std::vector<double>& z = nlp->solution();
+  bool finite = z.size() == static_cast<std::size_t>(nlp->num_vars());
+  for (double v : z) finite = finite && std::isfinite(v);
+  const bool converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  if (converged && finite) {
+    r.accepted = true;
+    r.trajectory.dt_s = problem.dt_s;
+    r.trajectory.states.resize(static_cast<std::size_t>(problem.N + 1));
+    r.trajectory.states[0] = problem.initial;
+    for (int k = 1; k <= problem.N; ++k) {
+      const double* s = z.data() + RefinerNlp::kVarsPerStep * k;
+      const int u = RefinerNlp::kVarsPerStep * std::min(k, problem.N - 1);  // last state keeps the last input
+      core::State& out = r.trajectory.states[static_cast<std::size_t>(k)];
+      out.t_s = problem.initial.t_s + static_cast<double>(k) * problem.dt_s;
+      out.x = s[0];
+      out.y = s[1];
+      out.yaw = core::wrap_angle(s[2]);
+      out.v = s[3];
+      out.a = z[static_cast<std::size_t>(u + 4)];
+      out.curvature = z[static_cast<std::size_t>(u + 5)];
+    }
+  } else {
+    r.accepted = false;
+    r.reason = status == Ipopt::Maximum_CpuTime_Exceeded ? "cpu_limit" : "nlp_failed";
+    r.trajectory = warm_start;
+  }
+  r.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace uap::refiner

@@ -1,0 +1,96 @@
+// RefinerNlp: Ipopt's derivative checker (first and second order) on random instances with obstacles.
+#include "scenes.hpp"
+#include "uap_refiner/nlp.hpp"
+
+#include <gtest/gtest.h>
+
+#include <coin/IpJournalist.hpp>
+
+#include <cstdio>
+#include <random>
+#include <string>
+
+namespace uap::refiner {
+namespace {
+
+// Collects everything Ipopt prints at or below its level, for the derivative checker's verdict.
+class CaptureJournal : public Ipopt::Journal {
+ public:
+  CaptureJournal() : Ipopt::Journal("capture", Ipopt::J_SUMMARY) {}
+  std::string text;
+
+ protected:
+  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* str) override { text += str; }
+  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* pformat, va_list ap) override {
+    char buf[4096];
+    std::vsnprintf(buf, sizeof buf, pformat, ap);
+    text += buf;
+  }
+  void FlushBufferImpl() override {}
+};
+
+RefinerProblem random_problem(unsigned seed, const core::ReferencePath& ref, core::PredictionSet& preds, int N = 30) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uv(3.0, 15.0), un(-0.4, 0.4), ua(-2.0, 2.0), uk(-0.02, 0.02);
+  preds = test::random_predictions(rng, 4, 30);
+  const double v0 = uv(rng);
+  core::PlanningContext ctx = test::context(ref, &preds, v0, un(rng));
+  ctx.ego.a = ua(rng);
+  ctx.ego.curvature = uk(rng);
+  core::Trajectory warm = test::straight_warm_start(v0, 30, ctx.ego.y);
+  for (std::size_t k = 1; k < warm.states.size(); ++k) {
+    warm.states[k].y += un(rng);
+    warm.states[k].yaw = un(rng) * 0.5;
+    warm.states[k].v += un(rng);
+    warm.states[k].a = ua(rng);
+    warm.states[k].curvature = uk(rng);
+  }
+  RefinerConfig cfg;
+  cfg.risk.cutoff_m = 1e3;  // keep every term: the checker should see them all
+  cfg.horizon_steps = N;
+  return build_problem(ctx, warm, uv(rng), cfg);
+}
+
+class DerivativeCheck : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(DerivativeCheck, FirstAndSecondOrderAgreeWithFiniteDifferences) {
+  const core::ReferencePath ref = test::straight_path();
+  core::PredictionSet preds;
+  // 15 steps: the second-order checker's cost grows with variables x constraints
+  RefinerProblem problem = random_problem(GetParam(), ref, preds, 15);
+  ASSERT_GT(problem.risk.size(), 100U);
+  RefinerConfig cfg;  // built-in options (an options file's values could not be overridden below)
+  const std::lock_guard<std::mutex> lock(ipopt_mutex());
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = make_ipopt_application(cfg);
+  app->Options()->SetStringValue("derivative_test", "second-order");
+  app->Options()->SetNumericValue("derivative_test_tol", 1e-4);
+  app->Options()->SetNumericValue("derivative_test_perturbation", 1e-7);
+  app->Options()->SetNumericValue("point_perturbation_radius", 0.5);
+  Ipopt::SmartPtr<CaptureJournal> journal = new CaptureJournal();
+  ASSERT_TRUE(app->Jnlst()->AddJournal(Ipopt::GetRawPtr(journal)));
+  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new RefinerNlp(std::move(problem));
+  ASSERT_TRUE(app->Options()->SetIntegerValue("max_iter", 0));  // check only, no solve
+  (void)app->OptimizeTNLP(nlp);
+  EXPECT_NE(journal->text.find("Starting derivative checker for second derivatives"), std::string::npos)
+      << journal->text;
+  EXPECT_NE(journal->text.find("No errors detected by derivative checker"), std::string::npos) << journal->text;
+  EXPECT_EQ(journal->text.find("Derivative checker detected"), std::string::npos) << journal->text;
+}
+
+INSTANTIATE_TEST_SUITE_P(RandomInstances, DerivativeCheck, ::testing::Values(1U, 2U, 3U));
+
+TEST(RefinerNlp, SizesMatchTheLayout) {
+  const core::ReferencePath ref = test::straight_path();
+  core::PredictionSet preds;
+  RefinerNlp nlp(random_problem(7, ref, preds));
+  Ipopt::Index n = 0, m = 0, nj = 0, nh = 0;
+  Ipopt::TNLP::IndexStyleEnum style{};
+  ASSERT_TRUE(nlp.get_nlp_info(n, m, nj, nh, style));
+  EXPECT_EQ(n, 6 * 30 + 4);
+  EXPECT_EQ(m, 7 * 30);
+  EXPECT_EQ(nj, 21 * 30);
+  EXPECT_EQ(nh, 21 * 30 + 10 + 2 * 29);
+}
+
+}  // namespace
+}  // namespace uap::refiner
