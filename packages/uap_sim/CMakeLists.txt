@@ -15,6 +15,7 @@ find_package(uap_scenario REQUIRED)
 find_package(uap_prediction REQUIRED)
 find_package(uap_risk REQUIRED)
 find_package(uap_sampling_planner REQUIRED)
+find_package(uap_refiner REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -38,6 +39,7 @@ add_library(uap_sim
   src/render.cpp
   src/config_paths.cpp
   src/oracle.cpp
+  src/refined_planner.cpp
 )
 add_library(uap_sim::uap_sim ALIAS uap_sim)
 target_compile_options(uap_sim PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
@@ -51,7 +53,8 @@ target_compile_definitions(uap_sim PRIVATE
   UAP_REPO_ROOT="${UAP_REPO_ROOT}")
 target_link_libraries(uap_sim
   PUBLIC uap_scenario::uap_scenario uap_core::uap_core uap_prediction::uap_prediction
-  PRIVATE uap_risk::uap_risk uap_sampling_planner::uap_sampling_planner
+  PUBLIC uap_sampling_planner::uap_sampling_planner uap_refiner::uap_refiner
+  PRIVATE uap_risk::uap_risk
   PRIVATE pugixml::pugixml yaml-cpp nlohmann_json::nlohmann_json PkgConfig::CAIROMM)
 
 include(CMakePackageConfigHelpers)

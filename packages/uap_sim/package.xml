@@ -11,6 +11,7 @@
   <depend>uap_prediction</depend>
   <depend>uap_risk</depend>
   <depend>uap_sampling_planner</depend>
+  <depend>uap_refiner</depend>
   <depend>pugixml</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json</depend>

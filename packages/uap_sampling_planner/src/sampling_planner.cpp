@@ -209,6 +209,47 @@ int SamplingPlanner::select(const core::PlanningContext& ctx, bool with_risk, co
   return best;
 }
 
+SamplingPlanner::Score SamplingPlanner::score(const core::PlanningContext& ctx, const core::Trajectory& tr) const {
+  Score out;
+  const FeasibilityLimits limits = FeasibilityLimits::from(ctx.vehicle, config_.feasibility);
+  out.rejection = check_feasibility(tr, limits);
+  if (out.rejection != Rejection::none) return out;
+  if (config_.checks.road_boundary && ctx.drivable != nullptr) {
+    for (std::size_t k = 1; k < tr.states.size(); ++k) {
+      if (!ctx.drivable->contains(core::footprint(tr.states[k], ctx.vehicle.length_m, ctx.vehicle.width_m))) {
+        out.rejection = Rejection::off_road;
+        return out;
+      }
+    }
+  }
+  const bool with_risk = ctx.risk != nullptr && ctx.predictions != nullptr;
+  if (with_risk && config_.checks.preliminary_collision && !ctx.predictions->obstacles.empty() &&
+      !ctx.risk->preliminary_check(tr).pass) {
+    out.rejection = Rejection::collision_check;
+    return out;
+  }
+  core::CostTerms& t = out.cost;
+  t.risk = with_risk ? ctx.risk->total(tr) : 0.0;
+  t.boundary = 0.0;
+  t.target = target_cost(tr, details_.desired_speed_mps);
+  double sum = 0.0, hint = -1.0;
+  int n = 0;
+  for (std::size_t k = 1; k < tr.states.size() && ctx.reference != nullptr; ++k) {
+    try {
+      const core::FrenetPoint f = ctx.reference->to_frenet(core::Vec2(tr.states[k].x, tr.states[k].y), hint);
+      sum += std::abs(f.d - generator_.offset_reference(f.s));
+      hint = f.s;
+      ++n;
+    } catch (const core::FrenetDomainError&) {
+      out.rejection = Rejection::frenet_domain;
+      return out;
+    }
+  }
+  t.global_path = n > 0 ? sum / n : 0.0;
+  total_cost(t, config_.cost);
+  return out;
+}
+
 core::PlanResult SamplingPlanner::plan(const core::PlanningContext& ctx) {
   const auto t_start = Clock::now();
   if (ctx.reference == nullptr) throw std::invalid_argument("SamplingPlanner::plan: context.reference is null");

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <sys/wait.h>
@@ -131,6 +132,26 @@ void ProgressBar::finish() {
 ProgressBar::~ProgressBar() { finish(); }
 
 namespace {
+/// Mean |jerk| (from the driven speeds) and mean |steering rate| (from the driven curvatures, as
+/// atan(L kappa)) of a run.
+void comfort(const core::Trajectory& driven, double wheelbase_m, double dt, double& jerk, double& steer_rate) {
+  const auto& st = driven.states;
+  jerk = steer_rate = 0.0;
+  double js = 0.0, ss = 0.0;
+  int jn = 0, sn = 0;
+  for (std::size_t k = 2; k < st.size(); ++k) {
+    const double a1 = (st[k].v - st[k - 1].v) / dt, a0 = (st[k - 1].v - st[k - 2].v) / dt;
+    js += std::abs(a1 - a0) / dt;
+    ++jn;
+  }
+  for (std::size_t k = 1; k < st.size(); ++k) {
+    ss += std::abs(std::atan(wheelbase_m * st[k].curvature) - std::atan(wheelbase_m * st[k - 1].curvature)) / dt;
+    ++sn;
+  }
+  if (jn > 0) jerk = js / jn;
+  if (sn > 0) steer_rate = ss / sn;
+}
+
 /// A scenario the method cannot run by construction (reported, not an error).
 struct Skipped : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -182,6 +203,16 @@ ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, cons
     r.steps = sim.planned_steps;
     r.plan_ms_mean = sim.plan_ms_mean;
     r.plan_ms_max = sim.plan_ms_max;
+    comfort(sim.driven, config.vehicle.wheelbase_m(), sc.dt, r.mean_abs_jerk_mps3, r.mean_abs_steering_rate_radps);
+    std::map<std::string, int> reasons;
+    for (const auto& st : sim.steps) {
+      if (st.status != core::PlanStatus::fallback) continue;
+      ++r.fallback_steps;
+      ++reasons[st.reason.empty() ? "unspecified" : st.reason];
+    }
+    for (const auto& [why, count] : reasons) {
+      r.fallback_reasons += (r.fallback_reasons.empty() ? "" : ";") + why + ":" + std::to_string(count);
+    }
     if (steps != nullptr) {
       for (const auto& s : sim.steps) {
         if (s.step == sim.outcome_step) continue;  // the terminal step is not planned

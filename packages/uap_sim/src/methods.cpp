@@ -7,6 +7,7 @@
 #include "uap_sampling_planner/sampling_planner.hpp"
 #include "uap_sim/config_paths.hpp"
 #include "uap_sim/oracle.hpp"
+#include "uap_sim/refined_planner.hpp"
 #include "uap_sim/replay_planner.hpp"
 #include "uap_sim/solution.hpp"
 
@@ -65,6 +66,18 @@ Registries& registries() {
         return planning::make_sampling_planner_from_file(resolve_config(it->second).string());
       }
       return std::make_unique<planning::SamplingPlanner>();
+    };
+    // Sampling + Ipopt refinement (config: `planner_config` and `refiner_config` YAML, else the defaults).
+    x.planners["refined"] = [](const MethodSpec& spec, const MethodContext&) -> std::unique_ptr<core::TrajectoryPlanner> {
+      planning::SamplingPlannerConfig sampling;
+      if (const auto it = spec.params.find("planner_config"); it != spec.params.end()) {
+        sampling = planning::load_sampling_planner_config(resolve_config(it->second).string());
+      }
+      refiner::RefinerConfig refine;
+      if (const auto it = spec.params.find("refiner_config"); it != spec.params.end()) {
+        refine = refiner::load_refiner_config(resolve_config(it->second).string());
+      }
+      return std::make_unique<RefinedPlanner>(sampling, refine);
     };
     // Every risk model of uap_risk by its name (config: the method's `risk_config` YAML, else the defaults).
     for (const std::string& name : risk::risk_model_names()) {

@@ -61,7 +61,8 @@ std::vector<std::string> parse_csv_line(const std::string& line) {
 
 const char* kResultHeader =
     "scenario,file,method,planner,perception,outcome,outcome_step,collision_obstacle,time_to_goal_s,"
-    "mean_speed_mps,steps,plan_ms_mean,plan_ms_max,error";
+    "mean_speed_mps,steps,plan_ms_mean,plan_ms_max,mean_abs_jerk_mps3,mean_abs_steering_rate_radps,fallback_steps,"
+    "fallback_reasons,error";
 const char* kStepHeader = "scenario,method,planner,perception,step,plan_ms";
 
 double to_d(const std::string& s, const std::string& where) {
@@ -115,8 +116,9 @@ std::vector<Summary> summarize(const std::vector<ScenarioResult>& results, const
     }
     return out[it->second];
   };
-  std::map<std::size_t, double> speed_sum, ttg_sum;
-  std::map<std::size_t, int> ttg_n;
+  std::map<std::size_t, double> speed_sum, ttg_sum, jerk_sum, steer_sum;
+  std::map<std::size_t, int> ttg_n, planned, fallbacks;
+  std::map<std::size_t, std::map<std::string, int>> reasons;
   for (const auto& r : results) {
     Summary& s = group(r.method, r.planner, r.perception);
     const std::size_t gi = index.at(std::make_tuple(r.method, r.planner, r.perception));
@@ -135,6 +137,15 @@ std::vector<Summary> summarize(const std::vector<ScenarioResult>& results, const
     else if (r.outcome == "off_road") ++s.off_road;
     else ++s.timeout;
     speed_sum[gi] += r.mean_speed_mps;
+    jerk_sum[gi] += r.mean_abs_jerk_mps3;
+    steer_sum[gi] += r.mean_abs_steering_rate_radps;
+    planned[gi] += r.steps;
+    fallbacks[gi] += r.fallback_steps;
+    std::stringstream rs(r.fallback_reasons);
+    for (std::string item; std::getline(rs, item, ';');) {
+      const auto colon = item.rfind(':');
+      if (colon != std::string::npos) reasons[gi][item.substr(0, colon)] += std::stoi(item.substr(colon + 1));
+    }
     if (r.outcome == "success" || r.outcome == "late") {
       ttg_sum[gi] += r.time_to_goal_s;
       ++ttg_n[gi];
@@ -157,6 +168,12 @@ std::vector<Summary> summarize(const std::vector<ScenarioResult>& results, const
     s.timeout_rate = s.timeout / n;
     s.as_mps = speed_sum[i] / n;
     s.mean_time_to_goal_s = ttg_n[i] > 0 ? ttg_sum[i] / ttg_n[i] : 0.0;
+    s.mean_abs_jerk_mps3 = jerk_sum[i] / n;
+    s.mean_abs_steering_rate_radps = steer_sum[i] / n;
+    s.fallback_rate = planned[i] > 0 ? static_cast<double>(fallbacks[i]) / planned[i] : 0.0;
+    for (const auto& [why, count] : reasons[i]) {
+      s.fallback_reasons += (s.fallback_reasons.empty() ? "" : ";") + why + ":" + std::to_string(count);
+    }
     wilson_interval(s.success, s.n, s.sr_ci95_lo, s.sr_ci95_hi);
     wilson_interval(s.collision + s.off_road, s.n, s.cr_ci95_lo, s.cr_ci95_hi);
     auto& t = times[i];
@@ -191,8 +208,9 @@ void write_results_csv(std::ostream& out, const std::vector<ScenarioResult>& res
     out << csv_field(r.scenario) << ',' << csv_field(r.file) << ',' << csv_field(r.method) << ','
         << csv_field(r.planner) << ',' << csv_field(r.perception) << ',' << r.outcome << ',' << r.outcome_step << ','
         << r.collision_obstacle << ',' << fmt(r.time_to_goal_s) << ',' << fmt(r.mean_speed_mps) << ',' << r.steps
-        << ',' << fmt(r.plan_ms_mean, "%.4f") << ',' << fmt(r.plan_ms_max, "%.4f") << ',' << csv_field(r.error)
-        << "\n";
+        << ',' << fmt(r.plan_ms_mean, "%.4f") << ',' << fmt(r.plan_ms_max, "%.4f") << ',' << fmt(r.mean_abs_jerk_mps3)
+        << ',' << fmt(r.mean_abs_steering_rate_radps) << ',' << r.fallback_steps << ',' << csv_field(r.fallback_reasons)
+        << ',' << csv_field(r.error) << "\n";
   }
 }
 
@@ -211,7 +229,7 @@ std::vector<ScenarioResult> read_results_csv(const std::filesystem::path& file) 
   for (std::size_t i = 1; i < lines.size(); ++i) {
     const std::string where = file.string() + ": line " + std::to_string(i + 1);
     const auto f = parse_csv_line(lines[i]);
-    if (f.size() != 14) throw std::runtime_error(where + ": expected 14 fields, got " + std::to_string(f.size()));
+    if (f.size() != 18) throw std::runtime_error(where + ": expected 18 fields, got " + std::to_string(f.size()));
     ScenarioResult r;
     r.scenario = f[0];
     r.file = f[1];
@@ -226,7 +244,11 @@ std::vector<ScenarioResult> read_results_csv(const std::filesystem::path& file) 
     r.steps = to_i(f[10], where);
     r.plan_ms_mean = to_d(f[11], where);
     r.plan_ms_max = to_d(f[12], where);
-    r.error = f[13];
+    r.mean_abs_jerk_mps3 = to_d(f[13], where);
+    r.mean_abs_steering_rate_radps = to_d(f[14], where);
+    r.fallback_steps = to_i(f[15], where);
+    r.fallback_reasons = f[16];
+    r.error = f[17];
     out.push_back(std::move(r));
   }
   return out;
@@ -271,22 +293,36 @@ nlohmann::json summary_json(const std::vector<Summary>& summaries) {
                     {"cr_ci95", {s.cr_ci95_lo, s.cr_ci95_hi}},
                     {"mean_time_to_goal_s", s.mean_time_to_goal_s},
                     {"plan_ms_mean", s.plan_ms_mean},
-                    {"plan_ms_p99", s.plan_ms_p99}});
+                    {"plan_ms_p99", s.plan_ms_p99},
+                    {"mean_abs_jerk_mps3", s.mean_abs_jerk_mps3},
+                    {"mean_abs_steering_rate_radps", s.mean_abs_steering_rate_radps},
+                    {"fallback_rate", s.fallback_rate},
+                    {"fallback_reasons", s.fallback_reasons}});
   }
   return {{"summaries", rows}};
 }
 
 void write_summary_markdown(std::ostream& out, const std::vector<Summary>& summaries) {
   out << "| method | planner | perception | n | SR | SR incl. late | CR | off-road | timeout | AS (m/s) | "
-         "plan ms mean | plan ms p99 |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "plan ms mean | plan ms p99 | jerk (m/s³) | steer rate (rad/s) | fallback |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : summaries) {
     out << "| " << s.method << " | " << s.planner << " | " << s.perception << " | " << s.n << " | " << fmt(s.sr, "%.3f")
         << " [" << fmt(s.sr_ci95_lo, "%.3f") << ", " << fmt(s.sr_ci95_hi, "%.3f") << "] | "
         << fmt(s.sr_incl_late, "%.3f") << " | " << fmt(s.cr, "%.3f") << " [" << fmt(s.cr_ci95_lo, "%.3f") << ", "
         << fmt(s.cr_ci95_hi, "%.3f") << "] | " << fmt(s.off_road_rate, "%.3f") << " | " << fmt(s.timeout_rate, "%.3f")
         << " | " << fmt(s.as_mps, "%.3f") << " | " << fmt(s.plan_ms_mean, "%.3f") << " | "
-        << fmt(s.plan_ms_p99, "%.3f") << " |\n";
+        << fmt(s.plan_ms_p99, "%.3f") << " | " << fmt(s.mean_abs_jerk_mps3, "%.3f") << " | "
+        << fmt(s.mean_abs_steering_rate_radps, "%.4f") << " | " << fmt(s.fallback_rate, "%.3f") << " |\n";
+  }
+  bool any_fallback = false;
+  for (const auto& s : summaries) any_fallback = any_fallback || !s.fallback_reasons.empty();
+  if (any_fallback) {
+    out << "\nFallback reasons (planned steps):";
+    for (const auto& s : summaries) {
+      if (!s.fallback_reasons.empty()) out << " " << s.method << "/" << s.planner << ": " << s.fallback_reasons << ";";
+    }
+    out << "\n";
   }
   bool errors = false;
   for (const auto& s : summaries) errors = errors || s.errors > 0;

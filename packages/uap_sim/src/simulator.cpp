@@ -286,6 +286,7 @@ SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predict
 
     rec.plan_ms = ms;
     rec.status = plan.status;
+    rec.reason = plan.reason;
     rec.observed = static_cast<int>(observed.size());
     rec.observed_ids.reserve(observed.size());
     for (const auto& o : observed) rec.observed_ids.push_back(o.id);

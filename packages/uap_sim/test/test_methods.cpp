@@ -110,3 +110,35 @@ TEST(Methods, AStartInCollisionIsSkippedWithItsReason) {
   EXPECT_NE(r.error.find("overlaps obstacle " + std::to_string(o.id)), std::string::npos) << r.error;
   fs::remove(file);
 }
+
+TEST(Methods, TheRefinedPlannerRunsAnyMethodAndNamesEveryFallback) {
+  const fs::path dir = fs::temp_directory_path() / ("uap_refined_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  sim::DatasetRequest gen;
+  gen.out = dir;
+  gen.count = 4;
+  gen.seed = 4242;
+  (void)sim::generate_dataset(gen, nullptr);
+  const auto reg = sim::MethodRegistry::load(methods_file());
+  int planned = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const auto name = e.path().filename().string();
+    if (e.path().extension() != ".xml" || name.find(".solution.") != std::string::npos) continue;
+    const auto r = sim::evaluate_one(e.path(), reg.spec("cv"), "refined", sim::perception_preset("ideal"));
+    ASSERT_NE(r.outcome, "error") << r.error;
+    EXPECT_EQ(r.planner, "refined");
+    planned += r.steps;
+    std::stringstream reasons(r.fallback_reasons);
+    int counted = 0;
+    for (std::string item; std::getline(reasons, item, ';');) {
+      const std::string why = item.substr(0, item.rfind(':'));
+      counted += std::stoi(item.substr(item.rfind(':') + 1));
+      EXPECT_TRUE(why == "nlp_failed" || why == "cpu_limit" || why == "worse_than_sampled" ||
+                  why.rfind("infeasible_after_check/", 0) == 0 || why.rfind("no_valid_candidate", 0) == 0)
+          << why;
+    }
+    EXPECT_EQ(counted, r.fallback_steps);
+  }
+  EXPECT_GT(planned, 0);
+  fs::remove_all(dir);
+}

@@ -88,6 +88,12 @@ class CandidateGenerator {
   [[nodiscard]] const std::vector<double>& lateral_targets() const { return lateral_; }
   [[nodiscard]] const std::vector<double>& last_end_velocities() const { return velocities_; }
 
+  /// The lateral offset C_g measures against at arc length s (set by the last generate()): 0, or
+  /// near a goal beside the path the middle of the goal's lateral range.
+  [[nodiscard]] double offset_reference(double s) const {
+    return s >= goal_lead_s_ ? goal_d_ : 0.0;
+  }
+
  private:
   struct Longitudinal {
     double s, s_dot, s_ddot;
@@ -104,12 +110,6 @@ class CandidateGenerator {
   /// over the profile's travelled distance when `lateral_over_s`.
   void lateral(const FrenetStart& start, const core::State& ego, double d_target_m, bool lateral_over_s,
                core::Candidate& out, CandidateInfo& info, core::Vec2* headings) const;
-
-  /// The lateral offset C_g measures against at arc length s: 0, or near a goal beside the path
-  /// the middle of the goal's lateral range.
-  [[nodiscard]] double offset_reference(double s) const {
-    return s >= goal_lead_s_ ? goal_d_ : 0.0;
-  }
 
   SamplingPlannerConfig config_;
   const FeasibilityLimits* limits_ = nullptr;  // set during generate()

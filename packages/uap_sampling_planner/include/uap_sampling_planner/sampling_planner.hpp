@@ -37,6 +37,16 @@ class SamplingPlanner final : public core::TrajectoryPlanner {
   [[nodiscard]] core::PlanResult plan(const core::PlanningContext& context) override;
 
   [[nodiscard]] const SamplingPlanDetails& last_details() const { return details_; }
+
+  /// The checks and cost of this cycle's plan() applied to another trajectory of the same cycle
+  /// (e.g. a refined one): feasibility, road boundary, the preliminary collision check against the
+  /// risk model plan() prepared, then eq. 4 with this cycle's desired speed. Call after plan() with
+  /// the same context.
+  struct Score {
+    Rejection rejection = Rejection::none;  ///< first failing check, `none` when it passes
+    core::CostTerms cost;                   ///< filled when it passes
+  };
+  [[nodiscard]] Score score(const core::PlanningContext& context, const core::Trajectory& trajectory) const;
   [[nodiscard]] const SamplingPlannerConfig& config() const { return config_; }
 
  private:

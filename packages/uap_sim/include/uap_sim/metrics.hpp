@@ -28,7 +28,11 @@ struct ScenarioResult {
   int steps = 0;             ///< planned steps
   double plan_ms_mean = 0.0;
   double plan_ms_max = 0.0;
-  std::string error;         ///< why the run failed (outcome "error")
+  double mean_abs_jerk_mps3 = 0.0;            ///< mean |da/dt| of the driven speed profile
+  double mean_abs_steering_rate_radps = 0.0;  ///< mean |d atan(L kappa)/dt| of the driven states
+  int fallback_steps = 0;                     ///< planned steps whose plan came back with status fallback
+  std::string fallback_reasons;               ///< "reason:count;..." of those steps (e.g. nlp_failed:2)
+  std::string error;         ///< why the run failed (outcome "error" or "skipped")
 };
 
 /// Planning time of one step (one row of steps.csv): what the p99 is computed from.
@@ -62,6 +66,10 @@ struct Summary {
   double plan_ms_mean = 0.0; ///< over all planned steps
   double plan_ms_p99 = 0.0;  ///< over all planned steps (nearest rank)
   double mean_time_to_goal_s = 0.0;  ///< over success + late runs
+  double mean_abs_jerk_mps3 = 0.0;            ///< mean over runs
+  double mean_abs_steering_rate_radps = 0.0;  ///< mean over runs
+  double fallback_rate = 0.0;                 ///< fallback steps / planned steps, over all runs
+  std::string fallback_reasons;               ///< "reason:count;..." over all runs
 };
 
 /// Groups by (method, planner, perception) in first-appearance order and summarises each.

@@ -53,6 +53,7 @@ struct StepRecord {
   core::State ego;
   double plan_ms = 0.0;             ///< wall time of predict + plan at this step
   core::PlanStatus status = core::PlanStatus::ok;
+  std::string reason;               ///< the plan's reason when its status is not ok
   int observed = 0;                 ///< obstacles perceived at this step
   int present = 0;                  ///< obstacles present (ground truth)
   std::vector<int> observed_ids;

@@ -1,0 +1,32 @@
+// The `refined` TrajectoryPlanner (DESIGN §6): the sampling planner's selection refined by the Ipopt
+// NLP of uap_refiner, then re-scored with the sampling planner's checks and cost (the exact
+// RiskModel included); the better of the two is executed. Every fallback has a reason.
+#pragma once
+
+#include "uap_core/planner.hpp"
+#include "uap_refiner/refiner.hpp"
+#include "uap_sampling_planner/sampling_planner.hpp"
+
+#include <string_view>
+
+namespace uap::sim {
+
+class RefinedPlanner final : public core::TrajectoryPlanner {
+ public:
+  RefinedPlanner(planning::SamplingPlannerConfig sampling, refiner::RefinerConfig refiner);
+
+  [[nodiscard]] std::string_view name() const override { return "refined"; }
+  /// The sampled plan when the sampling planner found no ok plan (fallback / emergency tiers are
+  /// not refined), or with `reason` nlp_failed | cpu_limit (Ipopt did not converge),
+  /// infeasible_after_check/<check> (the refined trajectory fails that check of the sampling
+  /// planner) or worse_than_sampled (its eq. 4 cost is higher) and status `fallback`; otherwise the
+  /// refined trajectory, status `ok`.
+  /// timings.refine_ms is the Ipopt solve.
+  [[nodiscard]] core::PlanResult plan(const core::PlanningContext& context) override;
+
+ private:
+  planning::SamplingPlanner sampling_;
+  refiner::Refiner refiner_;
+};
+
+}  // namespace uap::sim
