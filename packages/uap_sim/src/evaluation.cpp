@@ -210,9 +210,7 @@ ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, cons
       ++r.fallback_steps;
       ++reasons[st.reason.empty() ? "unspecified" : st.reason];
     }
-    for (const auto& [why, count] : reasons) {
-      r.fallback_reasons += (r.fallback_reasons.empty() ? "" : ";") + why + ":" + std::to_string(count);
-    }
+    r.fallback_reasons = encode_counts(reasons);
     if (steps != nullptr) {
       for (const auto& s : sim.steps) {
         if (s.step == sim.outcome_step) continue;  // the terminal step is not planned

@@ -100,6 +100,25 @@ void wilson_interval(int k, int n, double& lo, double& hi) {
   hi = std::min(1.0, centre + half);
 }
 
+std::string encode_counts(const std::map<std::string, int>& counts) {
+  std::string out;
+  for (const auto& [what, n] : counts) {
+    if (!out.empty()) out += ';';
+    out += what;
+    out += ':';
+    out += std::to_string(n);
+  }
+  return out;
+}
+
+void add_counts(const std::string& encoded, std::map<std::string, int>& counts) {
+  std::stringstream in(encoded);
+  for (std::string item; std::getline(in, item, ';');) {
+    const auto colon = item.rfind(':');
+    if (colon != std::string::npos) counts[item.substr(0, colon)] += std::stoi(item.substr(colon + 1));
+  }
+}
+
 std::vector<Summary> summarize(const std::vector<ScenarioResult>& results, const std::vector<StepTime>& steps) {
   std::vector<Summary> out;
   std::map<std::tuple<std::string, std::string, std::string>, std::size_t> index;
@@ -141,11 +160,7 @@ std::vector<Summary> summarize(const std::vector<ScenarioResult>& results, const
     steer_sum[gi] += r.mean_abs_steering_rate_radps;
     planned[gi] += r.steps;
     fallbacks[gi] += r.fallback_steps;
-    std::stringstream rs(r.fallback_reasons);
-    for (std::string item; std::getline(rs, item, ';');) {
-      const auto colon = item.rfind(':');
-      if (colon != std::string::npos) reasons[gi][item.substr(0, colon)] += std::stoi(item.substr(colon + 1));
-    }
+    add_counts(r.fallback_reasons, reasons[gi]);
     if (r.outcome == "success" || r.outcome == "late") {
       ttg_sum[gi] += r.time_to_goal_s;
       ++ttg_n[gi];
@@ -171,9 +186,7 @@ std::vector<Summary> summarize(const std::vector<ScenarioResult>& results, const
     s.mean_abs_jerk_mps3 = jerk_sum[i] / n;
     s.mean_abs_steering_rate_radps = steer_sum[i] / n;
     s.fallback_rate = planned[i] > 0 ? static_cast<double>(fallbacks[i]) / planned[i] : 0.0;
-    for (const auto& [why, count] : reasons[i]) {
-      s.fallback_reasons += (s.fallback_reasons.empty() ? "" : ";") + why + ":" + std::to_string(count);
-    }
+    s.fallback_reasons = encode_counts(reasons[i]);
     wilson_interval(s.success, s.n, s.sr_ci95_lo, s.sr_ci95_hi);
     wilson_interval(s.collision + s.off_road, s.n, s.cr_ci95_lo, s.cr_ci95_hi);
     auto& t = times[i];
@@ -315,29 +328,22 @@ void write_summary_markdown(std::ostream& out, const std::vector<Summary>& summa
         << fmt(s.plan_ms_p99, "%.3f") << " | " << fmt(s.mean_abs_jerk_mps3, "%.3f") << " | "
         << fmt(s.mean_abs_steering_rate_radps, "%.4f") << " | " << fmt(s.fallback_rate, "%.3f") << " |\n";
   }
-  bool any_fallback = false;
-  for (const auto& s : summaries) any_fallback = any_fallback || !s.fallback_reasons.empty();
-  if (any_fallback) {
-    out << "\nFallback reasons (planned steps):";
+  // Footnotes, each only when some row has something to say.
+  const auto footnote = [&](const std::string& title, const auto& value_of) {
+    std::string line;
     for (const auto& s : summaries) {
-      if (!s.fallback_reasons.empty()) out << " " << s.method << "/" << s.planner << ": " << s.fallback_reasons << ";";
+      const std::string v = value_of(s);
+      if (!v.empty()) line += " " + s.method + "/" + s.planner + ": " + v + ";";
     }
-    out << "\n";
-  }
-  bool errors = false;
-  for (const auto& s : summaries) errors = errors || s.errors > 0;
-  if (errors) {
-    out << "\nRuns that could not be evaluated (outcome `error`, excluded from n):";
-    for (const auto& s : summaries) out << " " << s.method << ": " << s.errors << ";";
-    out << "\n";
-  }
-  bool skipped = false;
-  for (const auto& s : summaries) skipped = skipped || s.skipped > 0;
-  if (skipped) {
-    out << "\nScenarios skipped (no planning problem, an initial state in collision or off the road, or no route; excluded from n, reasons in results.csv):";
-    for (const auto& s : summaries) out << " " << s.method << ": " << s.skipped << ";";
-    out << "\n";
-  }
+    if (!line.empty()) out << "\n" << title << line << "\n";
+  };
+  const auto nonzero = [](int n) { return n > 0 ? std::to_string(n) : std::string(); };
+  footnote("Fallback reasons (planned steps):", [](const Summary& s) { return s.fallback_reasons; });
+  footnote("Runs that could not be evaluated (outcome `error`, excluded from n):",
+           [&](const Summary& s) { return nonzero(s.errors); });
+  footnote("Scenarios skipped (no planning problem, an initial state in collision or off the road, or no route; "
+           "excluded from n, reasons in results.csv):",
+           [&](const Summary& s) { return nonzero(s.skipped); });
   out << "\nSR: success inside the goal's time interval; SR incl. late: also reached after it; CR: collision or "
          "off-road. Brackets: Wilson 95 % intervals.\n";
 }

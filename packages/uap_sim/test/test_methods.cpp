@@ -16,8 +16,10 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <unistd.h>
+#include <vector>
 
 namespace fs = std::filesystem;
 namespace sim = uap::sim;
@@ -25,6 +27,24 @@ namespace sim = uap::sim;
 namespace {
 
 fs::path methods_file() { return fs::path(UAP_REPO_ROOT) / "scenarios/experiments/methods.yaml"; }
+
+/// Generates `count` scenarios into a fresh folder and returns their files (not the solutions), sorted.
+std::vector<fs::path> fresh_scenarios(const fs::path& dir, int count, std::uint64_t seed) {
+  fs::remove_all(dir);
+  sim::DatasetRequest gen;
+  gen.out = dir;
+  gen.count = count;
+  gen.seed = seed;
+  gen.jobs = 2;
+  (void)sim::generate_dataset(gen, nullptr);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const auto name = e.path().filename().string();
+    if (e.path().extension() == ".xml" && name.find(".solution.") == std::string::npos) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
 
 }  // namespace
 
@@ -46,7 +66,9 @@ TEST(Methods, OracleReturnsTheRecordedFuture) {
   const auto set = oracle.predict_all(1.0, 30, 0.1);
   ASSERT_FALSE(set.obstacles.empty());
   for (const auto& p : set.obstacles) {
-    const auto* o = &*std::find_if(sc.obstacles.begin(), sc.obstacles.end(), [&](const auto& x) { return x.id == p.obstacle_id(); });
+    const auto it = std::find_if(sc.obstacles.begin(), sc.obstacles.end(), [&](const auto& x) { return x.id == p.obstacle_id(); });
+    ASSERT_NE(it, sc.obstacles.end()) << "predicted obstacle " << p.obstacle_id() << " is not in the scenario";
+    const auto* o = &*it;
     for (int t = 0; t < 30; ++t) {
       const auto s = o->state_at(11 + t);
       if (!s) break;
@@ -57,20 +79,8 @@ TEST(Methods, OracleReturnsTheRecordedFuture) {
 
 TEST(Methods, OracleReachesSr95OnFreshScenariosAndTablesArePrinted) {
   const fs::path dir = fs::temp_directory_path() / ("uap_methods_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  sim::DatasetRequest gen;
-  gen.out = dir;
-  gen.count = 200;
-  gen.seed = 90210;  // not the default suite's seed
-  gen.jobs = 2;
-  (void)sim::generate_dataset(gen, nullptr);
-
   sim::EvaluationRequest req;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const auto name = e.path().filename().string();
-    if (e.path().extension() == ".xml" && name.find(".solution.") == std::string::npos) req.scenarios.push_back(e.path());
-  }
-  std::sort(req.scenarios.begin(), req.scenarios.end());
+  req.scenarios = fresh_scenarios(dir, 200, 90210);  // not the default suite's seed
   ASSERT_EQ(req.scenarios.size(), 200u);
   req.methods = {"cv", "oracle"};
   req.jobs = 2;
@@ -113,26 +123,18 @@ TEST(Methods, AStartInCollisionIsSkippedWithItsReason) {
 
 TEST(Methods, TheRefinedPlannerRunsAnyMethodAndNamesEveryFallback) {
   const fs::path dir = fs::temp_directory_path() / ("uap_refined_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  sim::DatasetRequest gen;
-  gen.out = dir;
-  gen.count = 4;
-  gen.seed = 4242;
-  (void)sim::generate_dataset(gen, nullptr);
   const auto reg = sim::MethodRegistry::load(methods_file());
   int planned = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const auto name = e.path().filename().string();
-    if (e.path().extension() != ".xml" || name.find(".solution.") != std::string::npos) continue;
-    const auto r = sim::evaluate_one(e.path(), reg.spec("cv"), "refined", sim::perception_preset("ideal"));
+  for (const auto& file : fresh_scenarios(dir, 4, 4242)) {
+    const auto r = sim::evaluate_one(file, reg.spec("cv"), "refined", sim::perception_preset("ideal"));
     ASSERT_NE(r.outcome, "error") << r.error;
     EXPECT_EQ(r.planner, "refined");
     planned += r.steps;
-    std::stringstream reasons(r.fallback_reasons);
+    std::map<std::string, int> reasons;
+    sim::add_counts(r.fallback_reasons, reasons);
     int counted = 0;
-    for (std::string item; std::getline(reasons, item, ';');) {
-      const std::string why = item.substr(0, item.rfind(':'));
-      counted += std::stoi(item.substr(item.rfind(':') + 1));
+    for (const auto& [why, n] : reasons) {
+      counted += n;
       EXPECT_TRUE(why == "nlp_failed" || why == "cpu_limit" || why == "worse_than_sampled" ||
                   why.rfind("infeasible_after_check/", 0) == 0 || why.rfind("no_valid_candidate", 0) == 0)
           << why;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 namespace {
@@ -131,6 +132,17 @@ TEST(Progress, TerminalModeRedrawsInPlace) {
   const std::string s = out.str();
   EXPECT_EQ(std::count(s.begin(), s.end(), '\r'), 4);
   EXPECT_EQ(std::count(s.begin(), s.end(), '\n'), 1);
+}
+
+TEST(Counts, EncodeAndAddRoundTripWithColonsInReasons) {
+  const std::map<std::string, int> counts{{"nlp_failed", 3}, {"no_valid_candidate: best tier off_road", 2}};
+  const std::string encoded = sim::encode_counts(counts);
+  EXPECT_EQ(encoded, "nlp_failed:3;no_valid_candidate: best tier off_road:2");
+  std::map<std::string, int> back{{"nlp_failed", 1}};
+  sim::add_counts(encoded, back);
+  EXPECT_EQ(back.at("nlp_failed"), 4);
+  EXPECT_EQ(back.at("no_valid_candidate: best tier off_road"), 2);
+  EXPECT_EQ(sim::encode_counts({}), "");
 }
 
 TEST(Seeds, ScenarioSeedDependsOnTheIdOnly) {

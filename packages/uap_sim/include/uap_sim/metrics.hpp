@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <iosfwd>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,11 @@ struct Summary {
   double fallback_rate = 0.0;                 ///< fallback steps / planned steps, over all runs
   std::string fallback_reasons;               ///< "reason:count;..." over all runs
 };
+
+/// "reason:count;..." (the fallback_reasons fields) to and from counts by reason. A reason may
+/// itself contain ':' (the count follows the last one).
+[[nodiscard]] std::string encode_counts(const std::map<std::string, int>& counts);
+void add_counts(const std::string& encoded, std::map<std::string, int>& counts);
 
 /// Groups by (method, planner, perception) in first-appearance order and summarises each.
 [[nodiscard]] std::vector<Summary> summarize(const std::vector<ScenarioResult>& results,
