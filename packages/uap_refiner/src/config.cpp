@@ -52,6 +52,8 @@ RefinerConfig refiner_config_from_yaml(const YAML::Node& node) {
   RiskTermConfig& r = c.risk;
   const Setters weights = {
       {"speed", [&](const YAML::Node& v, const std::string& k) { w.speed = non_negative(v, k); }},
+      {"heading", [&](const YAML::Node& v, const std::string& k) { w.heading = non_negative(v, k); }},
+      {"mean_speed", [&](const YAML::Node& v, const std::string& k) { w.mean_speed = non_negative(v, k); }},
       {"lateral", [&](const YAML::Node& v, const std::string& k) { w.lateral = non_negative(v, k); }},
       {"jerk", [&](const YAML::Node& v, const std::string& k) { w.jerk = non_negative(v, k); }},
       {"steering_rate", [&](const YAML::Node& v, const std::string& k) { w.steering_rate = non_negative(v, k); }},
@@ -66,6 +68,11 @@ RefinerConfig refiner_config_from_yaml(const YAML::Node& node) {
       {"harm_k", [&](const YAML::Node& v, const std::string& k) { r.harm_k = finite(v, k); }},
       {"harm_min", [&](const YAML::Node& v, const std::string& k) { r.harm_min = non_negative(v, k); }},
       {"cutoff_m", [&](const YAML::Node& v, const std::string& k) { r.cutoff_m = non_negative(v, k); }},
+  };
+  ComparisonConfig& cmp = c.comparison;
+  const Setters comparison = {
+      {"k_jerk", [&](const YAML::Node& v, const std::string& k) { cmp.k_jerk = non_negative(v, k); }},
+      {"k_steering_rate", [&](const YAML::Node& v, const std::string& k) { cmp.k_steering_rate = non_negative(v, k); }},
   };
   const Setters top = {
       {"horizon_steps",
@@ -82,6 +89,14 @@ RefinerConfig refiner_config_from_yaml(const YAML::Node& node) {
        [&](const YAML::Node& v, const std::string& k) { c.corridor_half_width_m = non_negative(v, k); }},
       {"corridor_include_warm_start",
        [&](const YAML::Node& v, const std::string& k) { c.corridor_include_warm_start = read<bool>(v, k); }},
+      {"corridor_from_drivable_area",
+       [&](const YAML::Node& v, const std::string& k) { c.corridor_from_drivable_area = read<bool>(v, k); }},
+      {"corridor_probe_step_m",
+       [&](const YAML::Node& v, const std::string& k) {
+         c.corridor_probe_step_m = finite(v, k);
+         if (c.corridor_probe_step_m <= 0.0) throw std::invalid_argument("refiner config: '" + k + "' must be > 0");
+       }},
+      {"corridor_margin_m", [&](const YAML::Node& v, const std::string& k) { c.corridor_margin_m = non_negative(v, k); }},
       {"max_lateral_acceleration_mps2",
        [&](const YAML::Node& v, const std::string& k) { c.max_lateral_acceleration_mps2 = finite(v, k); }},
       {"max_speed_mps", [&](const YAML::Node& v, const std::string& k) { c.max_speed_mps = non_negative(v, k); }},
@@ -95,6 +110,7 @@ RefinerConfig refiner_config_from_yaml(const YAML::Node& node) {
       {"max_cpu_time_s", [&](const YAML::Node& v, const std::string& k) { c.max_cpu_time_s = non_negative(v, k); }},
       {"weights", [&](const YAML::Node& v, const std::string&) { apply(v, weights, "weights."); }},
       {"risk", [&](const YAML::Node& v, const std::string&) { apply(v, risk, "risk."); }},
+      {"comparison", [&](const YAML::Node& v, const std::string&) { apply(v, comparison, "comparison."); }},
   };
   apply(node, top, "");
   return c;

@@ -2,6 +2,7 @@
 #include "uap_refiner/nlp.hpp"
 
 #include <cmath>
+#include <ctime>
 #include <utility>
 
 namespace uap::refiner {
@@ -9,6 +10,13 @@ namespace uap::refiner {
 namespace {
 
 constexpr double kInf = 1e19;  // Ipopt's default nlp_upper_bound_inf
+
+// CPU time of the calling thread [s]: the solve's own time, whatever else the machine runs
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // variable index of (step k, local slot p): x 0, y 1, yaw 2, v 3, a 4, kappa 5
 constexpr int var(int k, int p) { return RefinerNlp::kVarsPerStep * k + p; }
@@ -37,7 +45,14 @@ RiskEval eval_risk(const RiskTerm& t, double x, double y, bool derivatives) {
 
 }  // namespace
 
-RefinerNlp::RefinerNlp(RefinerProblem problem) : problem_(std::move(problem)) {
+RefinerNlp::RefinerNlp(RefinerProblem problem) { set_problem(std::move(problem)); }
+
+void RefinerNlp::set_problem(RefinerProblem problem) {
+  problem_ = std::move(problem);
+  status_ = Ipopt::INTERNAL_ERROR;
+  solution_.clear();
+  final_objective_ = 0.0;
+  iterations_ = 0;
   risk_by_step_.assign(static_cast<std::size_t>(problem_.N + 1), {});
   for (std::size_t i = 0; i < problem_.risk.size(); ++i) {
     const int k = problem_.risk[i].step;
@@ -69,6 +84,7 @@ bool RefinerNlp::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Numb
       x_l[var(k, K)] = -p.max_curvature, x_u[var(k, K)] = p.max_curvature;
     }
   }
+  x_l[mean_speed_index()] = 0.0, x_u[mean_speed_index()] = p.v_max_mps;
   // the initial state is fixed (Ipopt removes fixed variables from the problem)
   const double init[4] = {p.initial.x, p.initial.y, p.initial.yaw, p.initial.v};
   for (int i = 0; i < 4; ++i) x_l[i] = x_u[i] = init[i];
@@ -86,6 +102,7 @@ bool RefinerNlp::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Numb
     const CorridorRow& c = p.corridor[static_cast<std::size_t>(k + 1)];
     lo[6] = c.d_lo, hi[6] = c.d_hi;
   }
+  g_l[7 * p.N] = g_u[7 * p.N] = 0.0;  // v_bar = mean speed
   return true;
 }
 
@@ -105,6 +122,9 @@ bool RefinerNlp::get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* 
       x[var(k, K)] = u.curvature;
     }
   }
+  double vsum = 0.0;
+  for (int k = 1; k <= p.N; ++k) vsum += x[var(k, V)];
+  x[mean_speed_index()] = vsum / p.N;
   return true;
 }
 
@@ -117,11 +137,15 @@ double RefinerNlp::objective(const double* z) const {
     const double dv = z[var(k, V)] - p.desired_speed_mps;
     const CorridorRow& c = p.corridor[static_cast<std::size_t>(k)];
     const double d = c.normal.x() * (z[var(k, X)] - c.ref_point.x()) + c.normal.y() * (z[var(k, Y)] - c.ref_point.y());
-    f += w.speed * dv * dv + w.lateral * d * d;
+    const double dl = d - c.d_target;
+    const double dpsi = z[var(k, PSI)] - c.heading;
+    f += w.speed * dv * dv + w.lateral * dl * dl + w.heading * dpsi * dpsi;
     for (int i : risk_by_step_[static_cast<std::size_t>(k)]) {
       f += eval_risk(p.risk[static_cast<std::size_t>(i)], z[var(k, X)], z[var(k, Y)], false).value;
     }
   }
+  const double dvbar = z[mean_speed_index()] - p.desired_speed_mps;
+  f += w.mean_speed * dvbar * dvbar;
   for (int k = 0; k < p.N; ++k) {
     const double a = z[var(k, A)];
     const double kap = z[var(k, K)];
@@ -151,14 +175,16 @@ bool RefinerNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt
     grad_f[var(k, V)] += 2.0 * w.speed * (x[var(k, V)] - p.desired_speed_mps);
     const CorridorRow& c = p.corridor[static_cast<std::size_t>(k)];
     const double d = c.normal.x() * (x[var(k, X)] - c.ref_point.x()) + c.normal.y() * (x[var(k, Y)] - c.ref_point.y());
-    grad_f[var(k, X)] += 2.0 * w.lateral * d * c.normal.x();
-    grad_f[var(k, Y)] += 2.0 * w.lateral * d * c.normal.y();
+    grad_f[var(k, X)] += 2.0 * w.lateral * (d - c.d_target) * c.normal.x();
+    grad_f[var(k, Y)] += 2.0 * w.lateral * (d - c.d_target) * c.normal.y();
+    grad_f[var(k, PSI)] += 2.0 * w.heading * (x[var(k, PSI)] - c.heading);
     for (int i : risk_by_step_[static_cast<std::size_t>(k)]) {
       const RiskEval e = eval_risk(p.risk[static_cast<std::size_t>(i)], x[var(k, X)], x[var(k, Y)], true);
       grad_f[var(k, X)] += e.grad.x();
       grad_f[var(k, Y)] += e.grad.y();
     }
   }
+  grad_f[mean_speed_index()] = 2.0 * w.mean_speed * (x[mean_speed_index()] - p.desired_speed_mps);
   const double cj = w.jerk / (p.dt_s * p.dt_s);
   const double cs = w.steering_rate * L * L / (p.dt_s * p.dt_s);
   for (int k = 0; k < p.N; ++k) {
@@ -192,6 +218,9 @@ bool RefinerNlp::eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Ind
     const CorridorRow& c = p.corridor[static_cast<std::size_t>(k + 1)];
     gk[6] = c.normal.x() * (x[var(k + 1, X)] - c.ref_point.x()) + c.normal.y() * (x[var(k + 1, Y)] - c.ref_point.y());
   }
+  double vsum = 0.0;
+  for (int k = 1; k <= p.N; ++k) vsum += x[var(k, V)];
+  g[7 * p.N] = vsum / p.N - x[mean_speed_index()];
   return true;
 }
 
@@ -213,6 +242,8 @@ bool RefinerNlp::eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt:
       put(r + 5, var(k, K)), put(r + 5, var(k, V));
       put(r + 6, var(k + 1, X)), put(r + 6, var(k + 1, Y));
     }
+    for (int k = 1; k <= p.N; ++k) put(7 * p.N, var(k, V));
+    put(7 * p.N, mean_speed_index());
     return e == nele_jac;
   }
   int e = 0;
@@ -229,6 +260,8 @@ bool RefinerNlp::eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt:
                             p.corridor[static_cast<std::size_t>(k + 1)].normal.y()};
     for (double val : row) values[e++] = val;
   }
+  for (int k = 1; k <= p.N; ++k) values[e++] = 1.0 / p.N;
+  values[e++] = -1.0;
   return true;
 }
 
@@ -251,6 +284,7 @@ bool RefinerNlp::eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Num
       iRow[e] = var(k, A), jCol[e] = var(k - 1, A), ++e;
       iRow[e] = var(k, K), jCol[e] = var(k - 1, K), ++e;
     }
+    iRow[e] = jCol[e] = mean_speed_index(), ++e;
     return e == nele_hess;
   }
   for (int i = 0; i < nele_hess; ++i) values[i] = 0.0;
@@ -259,6 +293,7 @@ bool RefinerNlp::eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Num
   const double dt = p.dt_s;
   const double cj = 2.0 * obj_factor * w.jerk / (dt * dt);
   const double cs = 2.0 * obj_factor * w.steering_rate * L * L / (dt * dt);
+  values[nele_hess - 1] = 2.0 * obj_factor * w.mean_speed;  // v_bar (the mean constraint is linear)
   for (int k = 0; k <= N; ++k) {
     double* h = values + 21 * k;
     if (k >= 1) {
@@ -268,6 +303,7 @@ bool RefinerNlp::eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Num
       h[tri(X, X)] += cl * nrm.x() * nrm.x();
       h[tri(Y, X)] += cl * nrm.y() * nrm.x();
       h[tri(Y, Y)] += cl * nrm.y() * nrm.y();
+      h[tri(PSI, PSI)] += 2.0 * obj_factor * w.heading;
       for (int i : risk_by_step_[static_cast<std::size_t>(k)]) {
         const RiskEval r = eval_risk(p.risk[static_cast<std::size_t>(i)], x[var(k, X)], x[var(k, Y)], true);
         h[tri(X, X)] += obj_factor * r.hess(0, 0);
@@ -301,7 +337,17 @@ bool RefinerNlp::intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, 
                                        Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
                                        Ipopt::IpoptCalculatedQuantities*) {
   iterations_ = iter;
+  if (has_deadline_ && thread_cpu_s() > deadline_s_) {
+    time_limit_hit_ = true;
+    return false;
+  }
   return true;
+}
+
+void RefinerNlp::set_time_limit(double seconds) {
+  has_deadline_ = seconds > 0.0;
+  time_limit_hit_ = false;
+  deadline_s_ = thread_cpu_s() + seconds;
 }
 
 void RefinerNlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,

@@ -1,6 +1,7 @@
 // build_problem: warm start resampling, corridor linearisation and risk terms from a PlanningContext.
 #include "uap_refiner/problem.hpp"
 
+#include "uap_core/occupancy.hpp"
 #include "uap_core/reference_path.hpp"
 
 #include <Eigen/LU>
@@ -44,10 +45,29 @@ core::State sample_warm(const core::Trajectory& w, double t) {
 
 double logistic(double z) { return 1.0 / (1.0 + std::exp(-z)); }
 
+// The lateral interval [lo, hi] around d_from in which the ego footprint (heading yaw) stays in
+// the drivable area, probed every `step` up to |d| <= limit; false when d_from itself does not fit.
+bool probe_corridor(const core::DrivableArea& area, const core::VehicleParameters& veh, const core::Vec2& ref_point,
+                    const core::Vec2& normal, double yaw, double d_from, double limit, double step, double& lo,
+                    double& hi) {
+  const auto fits = [&](double d) {
+    const core::Vec2 c = ref_point + d * normal;
+    core::State s;
+    s.x = c.x(), s.y = c.y(), s.yaw = yaw;
+    return area.contains(core::footprint(s, veh.length_m, veh.width_m));
+  };
+  if (!fits(d_from)) return false;
+  lo = hi = d_from;
+  while (hi + step <= limit && fits(hi + step)) hi += step;
+  while (lo - step >= -limit && fits(lo - step)) lo -= step;
+  return true;
+}
+
 }  // namespace
 
 RefinerProblem build_problem(const core::PlanningContext& ctx, const core::Trajectory& warm_start,
-                             double desired_speed_mps, const RefinerConfig& config, const Corridor* corridor) {
+                             double desired_speed_mps, const RefinerConfig& config, const Corridor* corridor,
+                             const LateralTarget& lateral_target) {
   if (ctx.reference == nullptr) throw std::invalid_argument("refiner: PlanningContext.reference is null");
   if (warm_start.states.empty()) throw std::invalid_argument("refiner: the warm-start trajectory is empty");
   if (config.horizon_steps < 1 || !(config.dt_s > 0.0)) {
@@ -107,16 +127,26 @@ RefinerProblem build_problem(const core::PlanningContext& ctx, const core::Traje
     row.ref_point = ref.position(s_on);
     const double th = ref.heading(s_on);
     row.normal = core::Vec2(-std::sin(th), std::cos(th));
+    row.heading = p.warm[k].yaw + core::wrap_angle(th - p.warm[k].yaw);
+    const double d_warm = row.normal.dot(pos - row.ref_point);
+    if (lateral_target) row.d_target = lateral_target(s_on);
+    double lo = 0.0, hi = 0.0;
     if (corridor != nullptr) {
       row.d_lo = (*corridor)[k].lo;
       row.d_hi = (*corridor)[k].hi;
+    } else if (config.corridor_from_drivable_area && ctx.drivable != nullptr &&
+               probe_corridor(*ctx.drivable, veh, row.ref_point, row.normal, p.warm[k].yaw, d_warm,
+                              std::max(config.corridor_half_width_m, std::abs(d_warm)), config.corridor_probe_step_m,
+                              lo, hi)) {
+      // keep the margin inside, but never cut the warm start out of its own corridor
+      row.d_lo = std::min(lo + config.corridor_margin_m, d_warm);
+      row.d_hi = std::max(hi - config.corridor_margin_m, d_warm);
     } else {
       row.d_lo = -config.corridor_half_width_m;
       row.d_hi = config.corridor_half_width_m;
       if (config.corridor_include_warm_start) {
-        const double d = row.normal.dot(pos - row.ref_point);
-        row.d_lo = std::min(row.d_lo, d - 0.1);
-        row.d_hi = std::max(row.d_hi, d + 0.1);
+        row.d_lo = std::min(row.d_lo, d_warm - 0.1);
+        row.d_hi = std::max(row.d_hi, d_warm + 0.1);
       }
     }
   }

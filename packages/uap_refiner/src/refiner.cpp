@@ -61,19 +61,27 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt_application(const RefinerCon
   // Initialize() alone would read ./ipopt.opt of the working directory
   const std::string& file = config.ipopt_options_file;
   std::stringstream text;
+  double file_cpu_time = 0.05;
   if (!file.empty()) {
     std::ifstream in(file);
     if (!in.good()) throw std::invalid_argument("refiner: cannot read the Ipopt options file '" + file + "'");
     // Ipopt lets an options file's values win over SetXValue: drop the lines of the caps
-    // refiner.yaml overrides so that its values apply
+    // refiner.yaml overrides so that its values apply. max_cpu_time is always taken out of the
+    // file (the refiner enforces it per solve, see take_time_limit) and set below.
     std::string line;
     while (std::getline(in, line)) {
       std::istringstream words(line);
       std::string name;
       words >> name;
-      if ((name == "max_iter" && config.max_iter > 0) || (name == "max_cpu_time" && config.max_cpu_time_s > 0.0)) {
+      if (name == "max_cpu_time") {
+        double value = 0.0;
+        if (!(words >> value) || !(value > 0.0)) {
+          throw std::invalid_argument("refiner: bad max_cpu_time in the Ipopt options file '" + file + "'");
+        }
+        file_cpu_time = value;
         continue;
       }
+      if (name == "max_iter" && config.max_iter > 0) continue;
       text << line << '\n';
     }
   }
@@ -81,24 +89,43 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt_application(const RefinerCon
     throw std::invalid_argument("refiner: Ipopt rejected the options file '" + file + "'");
   }
   if (config.max_iter > 0) o->SetIntegerValue("max_iter", config.max_iter);
-  if (config.max_cpu_time_s > 0.0) o->SetNumericValue("max_cpu_time", config.max_cpu_time_s);
+  o->SetNumericValue("max_cpu_time", config.max_cpu_time_s > 0.0 ? config.max_cpu_time_s : file_cpu_time);
   return app;
+}
+
+namespace {
+// Ipopt 3.11 measures max_cpu_time from the first solve of an application, so it would stop every
+// ReOptimizeTNLP after the first 50 ms in total: the refiner takes the limit out of Ipopt and
+// enforces it per solve in the NLP's iteration callback instead.
+double take_time_limit(Ipopt::IpoptApplication& app) {
+  double limit = 0.0;
+  app.Options()->GetNumericValue("max_cpu_time", limit, "");
+  app.Options()->SetNumericValue("max_cpu_time", 1e6);
+  return limit;
+}
 }
 
 struct Refiner::Solver {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  // The NLP of the last solve: re-solved with ReOptimizeTNLP and warm_start_same_structure while
+  // N is unchanged, which skips MUMPS's symbolic analysis (the structure is fixed by N).
+  Ipopt::SmartPtr<RefinerNlp> nlp;
+  double time_limit_s = 0.05;  // per solve, enforced by RefinerNlp's iteration callback
 };
 
 Refiner::Refiner(RefinerConfig config) : config_(std::move(config)), solver_(std::make_shared<Solver>()) {
   // fails at construction, not in the first planning cycle, on a bad options file
   const std::lock_guard<std::mutex> lock(ipopt_mutex());
   solver_->app = make_ipopt_application(config_);
+  solver_->time_limit_s = take_time_limit(*solver_->app);
 }
 
 RefineResult Refiner::refine(const core::PlanningContext& ctx, const core::Trajectory& warm_start,
-                             double desired_speed_mps, const Corridor* corridor) const {
+                             double desired_speed_mps, const Corridor* corridor,
+                             const LateralTarget& lateral_target) const {
   const auto t0 = std::chrono::steady_clock::now();
-  RefineResult r = solve(build_problem(ctx, warm_start, desired_speed_mps, config_, corridor), warm_start);
+  RefineResult r =
+      solve(build_problem(ctx, warm_start, desired_speed_mps, config_, corridor, lateral_target), warm_start);
   r.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
@@ -106,17 +133,26 @@ RefineResult Refiner::refine(const core::PlanningContext& ctx, const core::Traje
 RefineResult Refiner::solve(const RefinerProblem& problem, const core::Trajectory& warm_start) const {
   const auto t0 = std::chrono::steady_clock::now();
   RefineResult r;
-  Ipopt::SmartPtr<RefinerNlp> nlp = new RefinerNlp(problem);
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
-  {
-    const std::lock_guard<std::mutex> lock(ipopt_mutex());
-    try {
+  const std::lock_guard<std::mutex> lock(ipopt_mutex());
+  Ipopt::SmartPtr<RefinerNlp>& nlp = solver_->nlp;
+  const bool same_structure = IsValid(nlp) && nlp->problem().N == problem.N;
+  try {
+    if (same_structure) {
+      nlp->set_problem(problem);
+      nlp->set_time_limit(solver_->time_limit_s);
+      solver_->app->Options()->SetStringValue("warm_start_same_structure", "yes");
+      status = solver_->app->ReOptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+    } else {
+      nlp = new RefinerNlp(problem);
+      nlp->set_time_limit(solver_->time_limit_s);
+      solver_->app->Options()->SetStringValue("warm_start_same_structure", "no");
       status = solver_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
-    } catch (const std::exception&) {
-      status = Ipopt::NonIpopt_Exception_Thrown;
-    } catch (const Ipopt::IpoptException&) {
-      status = Ipopt::Unrecoverable_Exception;
     }
+  } catch (const std::exception&) {
+    status = Ipopt::NonIpopt_Exception_Thrown;
+  } catch (const Ipopt::IpoptException&) {
+    status = Ipopt::Unrecoverable_Exception;
   }
   r.ipopt_status = to_string(status);
   r.iterations = nlp->iterations();
@@ -132,7 +168,10 @@ RefineResult Refiner::solve(const RefinerProblem& problem, const core::Trajector
     r.trajectory.states[0] = problem.initial;
     for (int k = 1; k <= problem.N; ++k) {
       const double* s = z.data() + RefinerNlp::kVarsPerStep * k;
-      const int u = RefinerNlp::kVarsPerStep * std::min(k, problem.N - 1);  // last state keeps the last input
+      // a state carries the inputs that brought it there (u_{k-1}): the ego executes state 1, so
+      // the next cycle's initial a / kappa are the inputs actually applied, which the jerk and
+      // steering-rate terms difference against
+      const int u = RefinerNlp::kVarsPerStep * (k - 1);
       core::State& out = r.trajectory.states[static_cast<std::size_t>(k)];
       out.t_s = problem.initial.t_s + static_cast<double>(k) * problem.dt_s;
       out.x = s[0];
@@ -144,9 +183,14 @@ RefineResult Refiner::solve(const RefinerProblem& problem, const core::Trajector
     }
   } else {
     r.accepted = false;
-    r.reason = status == Ipopt::Maximum_CpuTime_Exceeded ? "cpu_limit" : "nlp_failed";
+    const bool out_of_time =
+        status == Ipopt::Maximum_CpuTime_Exceeded || (status == Ipopt::User_Requested_Stop && nlp->time_limit_hit());
+    r.reason = out_of_time ? "cpu_limit" : "nlp_failed";
+    if (out_of_time) r.ipopt_status = "Maximum_CpuTime_Exceeded";
     r.trajectory = warm_start;
   }
+  // after an error inside Ipopt its internal state is not trusted for a re-solve
+  if (status <= Ipopt::Not_Enough_Degrees_Of_Freedom) nlp = nullptr;
   r.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -15,12 +15,17 @@ TEST(RefinerConfig, ShippedFileHoldsTheDefaults) {
   EXPECT_DOUBLE_EQ(c.dt_s, d.dt_s);
   EXPECT_DOUBLE_EQ(c.corridor_half_width_m, d.corridor_half_width_m);
   EXPECT_EQ(c.corridor_include_warm_start, d.corridor_include_warm_start);
+  EXPECT_EQ(c.corridor_from_drivable_area, d.corridor_from_drivable_area);
+  EXPECT_DOUBLE_EQ(c.corridor_probe_step_m, d.corridor_probe_step_m);
+  EXPECT_DOUBLE_EQ(c.corridor_margin_m, d.corridor_margin_m);
   EXPECT_DOUBLE_EQ(c.max_lateral_acceleration_mps2, d.max_lateral_acceleration_mps2);
   EXPECT_DOUBLE_EQ(c.max_speed_mps, d.max_speed_mps);
   EXPECT_EQ(c.ipopt_options_file, d.ipopt_options_file);
   EXPECT_EQ(c.max_iter, d.max_iter);
   EXPECT_DOUBLE_EQ(c.max_cpu_time_s, d.max_cpu_time_s);
   EXPECT_DOUBLE_EQ(c.weights.speed, d.weights.speed);
+  EXPECT_DOUBLE_EQ(c.weights.mean_speed, d.weights.mean_speed);
+  EXPECT_DOUBLE_EQ(c.weights.heading, d.weights.heading);
   EXPECT_DOUBLE_EQ(c.weights.lateral, d.weights.lateral);
   EXPECT_DOUBLE_EQ(c.weights.jerk, d.weights.jerk);
   EXPECT_DOUBLE_EQ(c.weights.steering_rate, d.weights.steering_rate);
@@ -33,6 +38,8 @@ TEST(RefinerConfig, ShippedFileHoldsTheDefaults) {
   EXPECT_DOUBLE_EQ(c.risk.harm_k, d.risk.harm_k);
   EXPECT_DOUBLE_EQ(c.risk.harm_min, d.risk.harm_min);
   EXPECT_DOUBLE_EQ(c.risk.cutoff_m, d.risk.cutoff_m);
+  EXPECT_DOUBLE_EQ(c.comparison.k_jerk, d.comparison.k_jerk);
+  EXPECT_DOUBLE_EQ(c.comparison.k_steering_rate, d.comparison.k_steering_rate);
 }
 
 TEST(RefinerConfig, ReadsValuesAndRefusesBadOnes) {

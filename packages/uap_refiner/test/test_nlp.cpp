@@ -86,10 +86,10 @@ TEST(RefinerNlp, SizesMatchTheLayout) {
   Ipopt::Index n = 0, m = 0, nj = 0, nh = 0;
   Ipopt::TNLP::IndexStyleEnum style{};
   ASSERT_TRUE(nlp.get_nlp_info(n, m, nj, nh, style));
-  EXPECT_EQ(n, 6 * 30 + 4);
-  EXPECT_EQ(m, 7 * 30);
-  EXPECT_EQ(nj, 21 * 30);
-  EXPECT_EQ(nh, 21 * 30 + 10 + 2 * 29);
+  EXPECT_EQ(n, 6 * 30 + 4 + 1);         // states 0..N, inputs 0..N-1, the mean speed
+  EXPECT_EQ(m, 7 * 30 + 1);             // 7 rows per step, the mean-speed row
+  EXPECT_EQ(nj, 21 * 30 + 30 + 1);
+  EXPECT_EQ(nh, 21 * 30 + 10 + 2 * 29 + 1);
 }
 
 }  // namespace

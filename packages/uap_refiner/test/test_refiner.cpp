@@ -3,6 +3,8 @@
 #include "scenes.hpp"
 #include "uap_refiner/refiner.hpp"
 
+#include "uap_core/occupancy.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -54,22 +56,22 @@ TEST(Refiner, RefinedTrajectorySatisfiesDynamicsAndLimits) {
     const core::VehicleParameters& veh = ctx.vehicle;
     const double dt = 0.1;
     for (std::size_t k = 0; k + 1 < s.size(); ++k) {
-      // state k's a / curvature are the inputs of step k (state 0 is the ego: inputs from state 1's
-      // predecessor are not stored there, so check the step from the refined inputs from k = 1)
-      EXPECT_NEAR(s[k + 1].t_s, s[k].t_s + dt, 1e-9);
-      if (k == 0) continue;
-      const double yaw_next = s[k].yaw + dt * s[k].v * s[k].curvature;
-      EXPECT_NEAR(s[k + 1].x, s[k].x + dt * s[k].v * std::cos(s[k].yaw), 1e-4) << k;
-      EXPECT_NEAR(s[k + 1].y, s[k].y + dt * s[k].v * std::sin(s[k].yaw), 1e-4) << k;
-      EXPECT_NEAR(core::wrap_angle(s[k + 1].yaw - yaw_next), 0.0, 1e-4) << k;
-      EXPECT_NEAR(s[k + 1].v, s[k].v + dt * s[k].a, 1e-4) << k;
+      // state k + 1 carries the inputs of step k (the ones that led to it), state 0 is the ego
+      const core::State& u = s[k + 1];
+      EXPECT_NEAR(u.t_s, s[k].t_s + dt, 1e-9);
+      const double yaw_next = s[k].yaw + dt * s[k].v * u.curvature;
+      EXPECT_NEAR(u.x, s[k].x + dt * s[k].v * std::cos(s[k].yaw), 1e-4) << k;
+      EXPECT_NEAR(u.y, s[k].y + dt * s[k].v * std::sin(s[k].yaw), 1e-4) << k;
+      EXPECT_NEAR(core::wrap_angle(u.yaw - yaw_next), 0.0, 1e-4) << k;
+      EXPECT_NEAR(u.v, s[k].v + dt * u.a, 1e-4) << k;
+      // limits on the inputs of step k at the speed they were applied at
+      EXPECT_LE(std::abs(u.curvature), veh.max_curvature() + 1e-6);
+      EXPECT_LE(u.a, veh.max_acceleration(s[k].v) + 1e-3);
+      EXPECT_GE(u.a, -veh.a_max_mps2 - 1e-6);
+      EXPECT_LE(std::abs(u.curvature) * s[k].v * s[k].v, 10.0 + 1e-3);
     }
     for (std::size_t k = 1; k < s.size(); ++k) {
       EXPECT_GE(s[k].v, -1e-6);
-      EXPECT_LE(std::abs(s[k].curvature), veh.max_curvature() + 1e-6);
-      EXPECT_LE(s[k].a, veh.max_acceleration(s[k].v) + 1e-3);
-      EXPECT_GE(s[k].a, -veh.a_max_mps2 - 1e-6);
-      EXPECT_LE(std::abs(s[k].curvature) * s[k].v * s[k].v, 10.0 + 1e-3);
       EXPECT_LE(std::abs(s[k].y), 3.5 + 1e-4);  // corridor: d = y on the straight path
     }
     // it moved towards the desired speed
@@ -95,6 +97,75 @@ TEST(Refiner, KeepsMoreClearanceFromAnObstacleBesideTheLaneAtEqualProgress) {
   EXPECT_GT(refined_min, straight_min + 0.2) << "refined " << refined_min << " straight " << straight_min;
   EXPECT_LT(res.trajectory.states[15].y, -0.1);  // it swerved away (to the right) passing the obstacle
   EXPECT_NEAR(res.trajectory.states.back().x, warm.states.back().x, 1.5);  // progress kept
+}
+
+TEST(Refiner, ProbesTheCorridorInTheDrivableArea) {
+  // a straight road from y = -2 to y = +5: the footprint (width 1.674 m) fits for centre offsets
+  // in about [-1.16, 4.16]; the fixed half-width would allow [-3.5, 3.5]
+  const core::ReferencePath ref = test::straight_path();
+  const core::DrivableArea road(std::vector<core::Polygon2>{{{-60.0, -2.0}, {400.0, -2.0}, {400.0, 5.0}, {-60.0, 5.0}}});
+  core::PlanningContext ctx = test::context(ref, nullptr, 10.0);
+  ctx.drivable = &road;
+  const core::Trajectory warm = test::straight_warm_start(10.0, 30);
+  RefinerConfig cfg = test_config();
+  cfg.corridor_half_width_m = 6.0;
+  const RefinerProblem p = build_problem(ctx, warm, 10.0, cfg);
+  const double half_width = ctx.vehicle.width_m / 2.0;
+  for (int k = 1; k <= p.N; ++k) {
+    const CorridorRow& row = p.corridor[static_cast<std::size_t>(k)];
+    EXPECT_LE(row.d_hi, 5.0 - half_width - cfg.corridor_margin_m + 1e-9) << k;
+    EXPECT_GE(row.d_hi, 5.0 - half_width - cfg.corridor_margin_m - cfg.corridor_probe_step_m - 1e-9) << k;
+    EXPECT_GE(row.d_lo, -2.0 + half_width + cfg.corridor_margin_m - 1e-9) << k;
+    EXPECT_LE(row.d_lo, -2.0 + half_width + cfg.corridor_margin_m + cfg.corridor_probe_step_m + 1e-9) << k;
+  }
+  // switched off (or without a drivable area): the fixed half-width
+  cfg.corridor_from_drivable_area = false;
+  const RefinerProblem fixed = build_problem(ctx, warm, 10.0, cfg);
+  EXPECT_DOUBLE_EQ(fixed.corridor[5].d_lo, -6.0);
+  EXPECT_DOUBLE_EQ(fixed.corridor[5].d_hi, 6.0);
+}
+
+TEST(Refiner, TracksTheLateralTargetAndTheMeanSpeed) {
+  const core::ReferencePath ref = test::straight_path();
+  const core::PlanningContext ctx = test::context(ref, nullptr, 10.0);
+  const core::Trajectory warm = test::straight_warm_start(10.0, 30);
+  const Refiner r(test_config());
+  const RefineResult res = r.refine(ctx, warm, 12.0, nullptr, [](double s) { return s > 10.0 ? 1.0 : 0.0; });
+  ASSERT_TRUE(res.accepted) << res.ipopt_status;
+  EXPECT_GT(res.trajectory.states.back().y, 0.5);   // moved towards d* = 1 beyond s = 10 m
+  EXPECT_LT(res.trajectory.states.back().y, 1.2);
+  double v_sum = 0.0;
+  for (std::size_t k = 1; k < res.trajectory.states.size(); ++k) v_sum += res.trajectory.states[k].v;
+  EXPECT_GT(v_sum / 30.0, 11.0);  // the mean speed moved most of the way to 12 m/s
+  // without a target it stays on the reference line
+  const RefineResult plain = r.refine(ctx, warm, 12.0);
+  ASSERT_TRUE(plain.accepted);
+  EXPECT_NEAR(plain.trajectory.states.back().y, 0.0, 1e-3);
+}
+
+TEST(Refiner, ReSolvingGivesTheSameTrajectoryAsAFreshRefiner) {
+  // the second and later solves of a Refiner reuse Ipopt's structure (ReOptimizeTNLP); they must
+  // give what a fresh Refiner gives, and the same sequence twice must give identical numbers
+  const core::ReferencePath ref = test::straight_path();
+  std::mt19937 rng(11);
+  std::vector<core::PredictionSet> scenes;
+  for (int i = 0; i < 4; ++i) scenes.push_back(test::random_predictions(rng, 6, 30));
+  const core::Trajectory warm = test::straight_warm_start(9.0, 30);
+  const Refiner reused(test_config());
+  const Refiner again(test_config());
+  for (const core::PredictionSet& preds : scenes) {
+    const core::PlanningContext ctx = test::context(ref, &preds, 9.0);
+    const RefineResult a = reused.refine(ctx, warm, 11.0);
+    const RefineResult b = Refiner(test_config()).refine(ctx, warm, 11.0);
+    const RefineResult c = again.refine(ctx, warm, 11.0);
+    ASSERT_TRUE(a.accepted && b.accepted) << a.ipopt_status << " " << b.ipopt_status;
+    EXPECT_TRUE(same(a.trajectory, c.trajectory));
+    for (std::size_t k = 0; k < a.trajectory.states.size(); ++k) {
+      EXPECT_NEAR(a.trajectory.states[k].x, b.trajectory.states[k].x, 1e-6) << k;
+      EXPECT_NEAR(a.trajectory.states[k].y, b.trajectory.states[k].y, 1e-6) << k;
+      EXPECT_NEAR(a.trajectory.states[k].v, b.trajectory.states[k].v, 1e-6) << k;
+    }
+  }
 }
 
 TEST(Refiner, ImpossibleCorridorFallsBackToTheWarmStart) {

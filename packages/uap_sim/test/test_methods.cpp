@@ -9,11 +9,13 @@
 #include "uap_sim/metrics.hpp"
 #include "uap_sim/oracle.hpp"
 #include "uap_sim/perception.hpp"
+#include "uap_sim/refined_planner.hpp"
 
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -119,6 +121,33 @@ TEST(Methods, AStartInCollisionIsSkippedWithItsReason) {
   EXPECT_EQ(r.outcome, "skipped");
   EXPECT_NE(r.error.find("overlaps obstacle " + std::to_string(o.id)), std::string::npos) << r.error;
   fs::remove(file);
+}
+
+TEST(Methods, ComfortCostCountsJerkAndSteeringRateFromTheEgo) {
+  // 10 steps at a = 1 m/s^2 from an ego at a = 0: one jerk of 10 m/s^3, mean 1; curvature 0.01 1/m
+  // from an ego at 0: one steering-angle step of atan(L 0.01), mean over 10 steps
+  uap::core::State ego;
+  ego.v = 5.0;
+  uap::core::Trajectory t;
+  t.dt_s = 0.1;
+  for (int k = 0; k <= 10; ++k) {
+    uap::core::State s = ego;
+    s.v = 5.0 + 0.1 * k;
+    s.curvature = k == 0 ? 0.0 : 0.01;
+    t.states.push_back(s);
+  }
+  const double L = 2.5;
+  uap::refiner::ComparisonConfig w;
+  w.k_jerk = 2.0;
+  w.k_steering_rate = 0.0;
+  EXPECT_NEAR(sim::comfort_cost(t, ego, L, w), 2.0 * 1.0, 1e-9);
+  w.k_jerk = 0.0;
+  w.k_steering_rate = 3.0;
+  EXPECT_NEAR(sim::comfort_cost(t, ego, L, w), 3.0 * std::atan(L * 0.01) / 0.1 / 10.0, 1e-9);
+  ego.a = 1.0;  // already accelerating: no jerk
+  w.k_jerk = 2.0;
+  w.k_steering_rate = 0.0;
+  EXPECT_NEAR(sim::comfort_cost(t, ego, L, w), 0.0, 1e-9);
 }
 
 TEST(Methods, TheRefinedPlannerRunsAnyMethodAndNamesEveryFallback) {

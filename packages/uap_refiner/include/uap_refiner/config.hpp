@@ -10,10 +10,12 @@ namespace uap::refiner {
 
 /// Weights of the NLP's cost (all per planned step; see the README's "Design").
 struct RefinerWeights {
-  double speed = 1.0;            ///< (v_k - v_des)^2 [1/(m/s)^2]
-  double lateral = 0.5;          ///< d_k^2, lateral offset from the reference path [1/m^2]
-  double jerk = 0.05;            ///< ((a_k - a_{k-1}) / dt)^2 [1/(m/s^3)^2]
-  double steering_rate = 2.0;    ///< (L (kappa_k - kappa_{k-1}) / dt)^2 ~ steering rate^2 [1/(rad/s)^2]
+  double speed = 0.1;            ///< (v_k - v_des)^2 per step, keeps every speed anchored [1/(m/s)^2]
+  double mean_speed = 10.0;      ///< (mean_k v_k - v_des)^2 once, the smooth mirror of C_t [1/(m/s)^2]
+  double lateral = 0.2;          ///< (d_k - d_target)^2, offset from C_g's lateral target [1/m^2]
+  double heading = 2.0;          ///< (yaw_k - reference heading)^2, damps the receding-horizon weave [1/rad^2]
+  double jerk = 0.5;             ///< ((a_k - a_{k-1}) / dt)^2 [1/(m/s^3)^2]
+  double steering_rate = 20.0;   ///< (L (kappa_k - kappa_{k-1}) / dt)^2 ~ steering rate^2 [1/(rad/s)^2]
   double acceleration = 0.01;    ///< a_k^2, keeps the inputs well-posed [1/(m/s^2)^2]
   double curvature = 0.0;        ///< (L kappa_k)^2 [1]
   double risk = 200.0;           ///< weight of the Gaussian risk potential [1]
@@ -30,15 +32,30 @@ struct RiskTermConfig {
   double cutoff_m = 10.0;          ///< terms whose mean is farther than this from the warm start are dropped [m]
 };
 
+/// How the refined planner compares the refined and the sampled trajectory: eq. 4 of the sampling
+/// planner plus these comfort terms (the NLP trades eq. 4 against comfort, so the comparison must
+/// count comfort too, or a smoother trajectory always loses).
+struct ComparisonConfig {
+  double k_jerk = 1.0;            ///< weight of the mean |jerk| over the plan [1/(m/s^3)]
+  double k_steering_rate = 50.0;  ///< weight of the mean |steering rate| over the plan [1/(rad/s)]
+};
+
 struct RefinerConfig {
   int horizon_steps = 30;            ///< N, planned steps (states 0..N)
   double dt_s = 0.1;                 ///< step of the planned trajectory [s]
   double corridor_half_width_m = 3.5;   ///< lateral corridor |d| <= this along the reference path [m]
   bool corridor_include_warm_start = true;  ///< widen the corridor where the warm start lies outside it
+  /// Corridor from the drivable area: from each warm-start state, probe sideways along the
+  /// reference normal until the ego footprint leaves PlanningContext::drivable (at most
+  /// corridor_half_width_m from the reference); falls back to the fixed half-width without one.
+  bool corridor_from_drivable_area = true;
+  double corridor_probe_step_m = 0.2;   ///< probe spacing [m]
+  double corridor_margin_m = 0.1;       ///< kept inside the last probe that fits [m]
   double max_lateral_acceleration_mps2 = 10.0;  ///< |kappa| v^2 limit; <= 0 disables
   double max_speed_mps = 0.0;        ///< speed limit; 0 = the vehicle's v_max [m/s]
   RefinerWeights weights;
   RiskTermConfig risk;
+  ComparisonConfig comparison;
   /// Ipopt options file (third_party_configs/ipopt/ipopt.opt); empty = built-in defaults that
   /// match that file. A relative path is taken relative to the working directory.
   std::string ipopt_options_file;

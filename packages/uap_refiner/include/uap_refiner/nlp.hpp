@@ -1,6 +1,6 @@
 // RefinerNlp: the Ipopt TNLP of a RefinerProblem. Variables per step k: (x, y, yaw, v, a, kappa),
-// the last step states only; Euler kinematic-bicycle dynamics as equality constraints; exact
-// gradient, Jacobian and Hessian of the Lagrangian.
+// the last step states only, then the mean speed v_bar; Euler kinematic-bicycle dynamics and
+// v_bar = mean_k v_k as equality constraints; exact gradient, Jacobian and Hessian of the Lagrangian.
 #pragma once
 
 #include "uap_refiner/problem.hpp"
@@ -14,11 +14,20 @@ namespace uap::refiner {
 class RefinerNlp : public Ipopt::TNLP {
  public:
   explicit RefinerNlp(RefinerProblem problem);
+  /// Replaces the problem (same N keeps the NLP's structure, so Ipopt can re-solve it without a
+  /// new symbolic factorisation) and clears the last results.
+  void set_problem(RefinerProblem problem);
+  /// Stops the solve (User_Requested_Stop, time_limit_hit()) at the first iteration that ends
+  /// after the calling thread has used `seconds` of CPU time since this call; <= 0 disables.
+  void set_time_limit(double seconds);
+  [[nodiscard]] bool time_limit_hit() const { return time_limit_hit_; }
 
   // variable / constraint layout
   static constexpr int kVarsPerStep = 6;  // x, y, yaw, v, a, kappa
-  [[nodiscard]] int num_vars() const { return kVarsPerStep * problem_.N + 4; }
-  [[nodiscard]] int num_constraints() const { return 7 * problem_.N; }
+  [[nodiscard]] int num_vars() const { return kVarsPerStep * problem_.N + 5; }
+  [[nodiscard]] int num_constraints() const { return 7 * problem_.N + 1; }
+  /// Index of v_bar, the mean planned speed (the smooth mirror of the sampling planner's C_t).
+  [[nodiscard]] int mean_speed_index() const { return kVarsPerStep * problem_.N + 4; }
   [[nodiscard]] const RefinerProblem& problem() const { return problem_; }
 
   /// Objective at a point (for tests and diagnostics).
@@ -55,8 +64,8 @@ class RefinerNlp : public Ipopt::TNLP {
                          Ipopt::IpoptCalculatedQuantities* ip_cq) override;
 
  private:
-  [[nodiscard]] int nnz_jac() const { return 21 * problem_.N; }
-  [[nodiscard]] int nnz_hess() const { return 21 * problem_.N + 10 + 2 * (problem_.N - 1); }
+  [[nodiscard]] int nnz_jac() const { return 21 * problem_.N + problem_.N + 1; }
+  [[nodiscard]] int nnz_hess() const { return 21 * problem_.N + 10 + 2 * (problem_.N - 1) + 1; }
 
   RefinerProblem problem_;
   std::vector<std::vector<int>> risk_by_step_;  // indices into problem_.risk per step
@@ -64,6 +73,9 @@ class RefinerNlp : public Ipopt::TNLP {
   std::vector<double> solution_;
   double final_objective_ = 0.0;
   int iterations_ = 0;
+  double deadline_s_ = 0.0;  // thread CPU time
+  bool has_deadline_ = false;
+  bool time_limit_hit_ = false;
 };
 
 }  // namespace uap::refiner

@@ -6,6 +6,7 @@
 #include "uap_core/planner.hpp"
 #include "uap_refiner/config.hpp"
 
+#include <functional>
 #include <vector>
 
 namespace uap::refiner {
@@ -24,6 +25,8 @@ struct CorridorRow {
   core::Vec2 normal = core::Vec2(0.0, 1.0);  ///< unit left normal of the reference at the projection
   double d_lo = -1e19;
   double d_hi = 1e19;
+  double d_target = 0.0;  ///< lateral offset the lateral cost pulls towards (C_g's target) [m]
+  double heading = 0.0;   ///< reference heading at the projection, unwrapped near the warm yaw [rad]
 };
 
 struct RefinerProblem {
@@ -48,12 +51,18 @@ struct RefinerProblem {
 /// the configured half-width.
 using Corridor = std::vector<core::Interval>;
 
+/// Lateral target d(s) of the lateral cost at arc length s on the reference path [m].
+using LateralTarget = std::function<double(double s)>;
+
 /// Builds the problem: resamples / pads the warm start to N + 1 states at dt (states[0] =
-/// ctx.ego), projects each warm state on ctx.reference for the corridor rows, and turns
-/// ctx.predictions into risk terms with harm estimated from the warm start's relative speed.
+/// ctx.ego), projects each warm state on ctx.reference for the corridor rows (bounds from
+/// `corridor`, else probed in ctx.drivable when configured, else the fixed half-width; lateral
+/// target from `lateral_target`, else 0), and turns ctx.predictions into risk terms with harm
+/// estimated from the warm start's relative speed.
 /// Throws std::invalid_argument when ctx.reference is null or the warm start is empty.
 [[nodiscard]] RefinerProblem build_problem(const core::PlanningContext& ctx, const core::Trajectory& warm_start,
                                            double desired_speed_mps, const RefinerConfig& config,
-                                           const Corridor* corridor = nullptr);
+                                           const Corridor* corridor = nullptr,
+                                           const LateralTarget& lateral_target = {});
 
 }  // namespace uap::refiner

@@ -29,11 +29,14 @@ class Refiner {
   [[nodiscard]] const RefinerConfig& config() const { return config_; }
 
   /// Refines `warm_start` (states[0] ~ ctx.ego, step dt) towards `desired_speed_mps`. Uses
-  /// ctx.ego, ctx.vehicle, ctx.reference (required) and ctx.predictions (optional). `corridor`
-  /// (N + 1 lateral intervals, entry 0 unused) replaces the configured half-width when given.
+  /// ctx.ego, ctx.vehicle, ctx.reference (required), ctx.drivable and ctx.predictions (optional).
+  /// `corridor` (N + 1 lateral intervals, entry 0 unused) replaces the corridor of the config when
+  /// given; `lateral_target` (d at arc length s) is what the lateral cost tracks (else 0).
+  /// Returned states carry the inputs that led to them (state k: a and kappa of step k - 1).
   /// Thread-safe: solves are serialised by a process-wide mutex (MUMPS in Ipopt 3.11 is not).
   [[nodiscard]] RefineResult refine(const core::PlanningContext& ctx, const core::Trajectory& warm_start,
-                                    double desired_speed_mps, const Corridor* corridor = nullptr) const;
+                                    double desired_speed_mps, const Corridor* corridor = nullptr,
+                                    const LateralTarget& lateral_target = {}) const;
 
   /// Solves a prepared problem (the part of refine() after build_problem); `warm_start` is what a
   /// fallback returns.

@@ -48,6 +48,8 @@ class SamplingPlanner final : public core::TrajectoryPlanner {
   };
   [[nodiscard]] Score score(const core::PlanningContext& context, const core::Trajectory& trajectory) const;
   [[nodiscard]] const SamplingPlannerConfig& config() const { return config_; }
+  /// The lateral offset C_g measured against at arc length s in the last plan() [m].
+  [[nodiscard]] double lateral_target_m(double s) const { return generator_.offset_reference(s); }
 
  private:
   void check(const core::PlanningContext& context);

@@ -11,6 +11,12 @@
 
 namespace uap::sim {
 
+/// The comfort part of the comparison: k_jerk * mean |jerk| + k_steering_rate * mean |steering
+/// rate| over the plan, measured as the evaluation measures the driven trajectory (jerk from the
+/// speeds, steering angle atan(L kappa)), starting from the ego's current a and curvature.
+[[nodiscard]] double comfort_cost(const core::Trajectory& trajectory, const core::State& ego, double wheelbase_m,
+                                  const refiner::ComparisonConfig& weights);
+
 class RefinedPlanner final : public core::TrajectoryPlanner {
  public:
   RefinedPlanner(planning::SamplingPlannerConfig sampling, refiner::RefinerConfig refiner);
@@ -19,7 +25,7 @@ class RefinedPlanner final : public core::TrajectoryPlanner {
   /// The sampled plan when the sampling planner found no ok plan (fallback / emergency tiers are
   /// not refined), or with `reason` nlp_failed | cpu_limit (Ipopt did not converge),
   /// infeasible_after_check/<check> (the refined trajectory fails that check of the sampling
-  /// planner) or worse_than_sampled (its eq. 4 cost is higher) and status `fallback`; otherwise the
+  /// planner) or worse_than_sampled (its eq. 4 cost plus comfort_cost is higher) and status `fallback`; otherwise the
   /// refined trajectory, status `ok`.
   /// timings.refine_ms is the Ipopt solve.
   [[nodiscard]] core::PlanResult plan(const core::PlanningContext& context) override;

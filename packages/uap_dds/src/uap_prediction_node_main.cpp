@@ -1,0 +1,4 @@
+// uap_prediction_node: the prediction process of the DDS closed loop (see uap_dds/nodes.hpp).
+#include "uap_dds/nodes.hpp"
+
+int main(int argc, char** argv) { return uap::dds::node_main(uap::dds::NodeRole::prediction, argc, argv); }
