@@ -40,6 +40,7 @@ add_library(uap_sim
   src/config_paths.cpp
   src/oracle.cpp
   src/refined_planner.cpp
+  src/run_log.cpp
 )
 add_library(uap_sim::uap_sim ALIAS uap_sim)
 target_compile_options(uap_sim PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
@@ -54,8 +55,9 @@ target_compile_definitions(uap_sim PRIVATE
 target_link_libraries(uap_sim
   PUBLIC uap_scenario::uap_scenario uap_core::uap_core uap_prediction::uap_prediction
   PUBLIC uap_sampling_planner::uap_sampling_planner uap_refiner::uap_refiner
+  PUBLIC nlohmann_json::nlohmann_json
   PRIVATE uap_risk::uap_risk
-  PRIVATE pugixml::pugixml yaml-cpp nlohmann_json::nlohmann_json PkgConfig::CAIROMM)
+  PRIVATE pugixml::pugixml yaml-cpp PkgConfig::CAIROMM)
 
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -8,6 +8,7 @@
 #include "uap_core/atomic_file.hpp"
 #include "uap_sim/evaluation.hpp"
 #include "uap_sim/perception.hpp"
+#include "uap_sim/run_log.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -163,42 +164,6 @@ class RelayedRisk final : public core::RiskModel {
   Link& link_;
 };
 
-// The per-step line of `uap run --json` (packages/uap_tools/src/cmd_sim.cpp), key for key.
-nlohmann::json step_json(const sim::StepRecord& s) {
-  nlohmann::json j = {{"step", s.step},
-                      {"t_s", s.ego.t_s},
-                      {"x", s.ego.x},
-                      {"y", s.ego.y},
-                      {"yaw", s.ego.yaw},
-                      {"v", s.ego.v},
-                      {"a", s.ego.a},
-                      {"plan_ms", s.plan_ms},
-                      {"status", std::string(core::to_string(s.status))},
-                      {"observed", s.observed},
-                      {"present", s.present},
-                      {"observed_ids", s.observed_ids}};
-  j["risk_prediction"] = s.risk_prediction >= 0 ? nlohmann::json(s.risk_prediction) : nlohmann::json(nullptr);
-  j["risk_ground_truth"] = s.risk_ground_truth >= 0 ? nlohmann::json(s.risk_ground_truth) : nlohmann::json(nullptr);
-  return j;
-}
-
-// The outcome object of `uap run --json`, key for key.
-nlohmann::json outcome_json(const std::string& file, const sim::ScenarioResult& r) {
-  return {{"file", file},
-          {"scenario", r.scenario},
-          {"method", r.method},
-          {"planner", r.planner},
-          {"perception", r.perception},
-          {"outcome", r.outcome},
-          {"outcome_step", r.outcome_step},
-          {"collision_obstacle", r.collision_obstacle >= 0 ? nlohmann::json(r.collision_obstacle) : nlohmann::json(nullptr)},
-          {"time_to_goal_s", r.time_to_goal_s >= 0 ? nlohmann::json(r.time_to_goal_s) : nlohmann::json(nullptr)},
-          {"mean_speed_mps", r.mean_speed_mps},
-          {"steps", r.steps},
-          {"plan_ms_mean", r.plan_ms_mean},
-          {"plan_ms_max", r.plan_ms_max}};
-}
-
 void emit(const NodeOptions& o, const nlohmann::json& j) {
   if (o.result_file.empty()) {
     std::cout << j.dump() << "\n";
@@ -291,10 +256,10 @@ int run_sim_node(const NodeOptions& o) {
       return broke ? kNodeFailed : kNodeBadInput;
     }
     nlohmann::json steps = nlohmann::json::array();
-    for (const auto& s : full.steps) steps.push_back(step_json(s));
+    for (const auto& s : full.steps) steps.push_back(sim::step_json(s));
     nlohmann::json driven = nlohmann::json::array();
     for (const auto& s : full.driven.states) driven.push_back({s.t_s, s.x, s.y, s.yaw, s.v, s.a, s.curvature});
-    emit(o, {{"outcome", outcome_json(o.scenario.string(), r)}, {"steps", steps}, {"driven", driven}, {"dds", dds}});
+    emit(o, {{"outcome", sim::outcome_json(o.scenario.string(), r)}, {"steps", steps}, {"driven", driven}, {"dds", dds}});
     if (o.verbose) std::cerr << kMe << ": " << r.scenario << ": " << r.outcome << " after " << link->cycle << " cycles\n";
     return kNodeOk;
   } catch (const std::exception& e) {

@@ -7,6 +7,7 @@
 #include "uap_sim/methods.hpp"
 #include "uap_sim/metrics.hpp"
 #include "uap_sim/render.hpp"
+#include "uap_sim/run_log.hpp"
 #include "uap_sim/simulator.hpp"
 
 #include <nlohmann/json.hpp>
@@ -91,24 +92,6 @@ struct RunArgs {
   bool json = false;
 };
 
-nlohmann::json step_json(const sim::StepRecord& s) {
-  nlohmann::json j = {{"step", s.step},
-                      {"t_s", s.ego.t_s},
-                      {"x", s.ego.x},
-                      {"y", s.ego.y},
-                      {"yaw", s.ego.yaw},
-                      {"v", s.ego.v},
-                      {"a", s.ego.a},
-                      {"plan_ms", s.plan_ms},
-                      {"status", std::string(core::to_string(s.status))},
-                      {"observed", s.observed},
-                      {"present", s.present},
-                      {"observed_ids", s.observed_ids}};
-  j["risk_prediction"] = s.risk_prediction >= 0 ? nlohmann::json(s.risk_prediction) : nlohmann::json(nullptr);
-  j["risk_ground_truth"] = s.risk_ground_truth >= 0 ? nlohmann::json(s.risk_ground_truth) : nlohmann::json(nullptr);
-  return j;
-}
-
 int run_run(const RunArgs& a) {
   sim::MethodSpec method;
   sim::PerceptionConfig perception;
@@ -129,24 +112,12 @@ int run_run(const RunArgs& a) {
     std::cerr << "uap run: " << r.error << "\n";
     return kBadInput;
   }
-  nlohmann::json outcome = {{"file", a.file},
-                            {"scenario", r.scenario},
-                            {"method", r.method},
-                            {"planner", r.planner},
-                            {"perception", r.perception},
-                            {"outcome", r.outcome},
-                            {"outcome_step", r.outcome_step},
-                            {"collision_obstacle", r.collision_obstacle >= 0 ? nlohmann::json(r.collision_obstacle) : nlohmann::json(nullptr)},
-                            {"time_to_goal_s", r.time_to_goal_s >= 0 ? nlohmann::json(r.time_to_goal_s) : nlohmann::json(nullptr)},
-                            {"mean_speed_mps", r.mean_speed_mps},
-                            {"steps", r.steps},
-                            {"plan_ms_mean", r.plan_ms_mean},
-                            {"plan_ms_max", r.plan_ms_max}};
+  const nlohmann::json outcome = sim::outcome_json(a.file, r);
   try {
     if (!a.render.empty()) {
       fs::create_directories(a.render);
       std::ostringstream log;
-      for (const auto& s : full.steps) log << step_json(s).dump() << "\n";
+      for (const auto& s : full.steps) log << sim::step_json(s).dump() << "\n";
       log << nlohmann::json{{"outcome", outcome}}.dump() << "\n";
       sim::write_file_atomically(fs::path(a.render) / "steps.jsonl", log.str());
       const auto sc = scenario::read_scenario(a.file);
@@ -160,7 +131,7 @@ int run_run(const RunArgs& a) {
     return kBadInput;
   }
   if (a.json) {
-    for (const auto& s : full.steps) std::cout << step_json(s).dump() << "\n";
+    for (const auto& s : full.steps) std::cout << sim::step_json(s).dump() << "\n";
     std::cout << nlohmann::json{{"outcome", outcome}}.dump() << "\n";
   } else {
     std::cout << r.scenario << ": " << r.outcome << " at step " << r.outcome_step;
