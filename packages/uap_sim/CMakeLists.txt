@@ -41,6 +41,7 @@ add_library(uap_sim
   src/oracle.cpp
   src/refined_planner.cpp
   src/run_log.cpp
+  src/experiments.cpp
 )
 add_library(uap_sim::uap_sim ALIAS uap_sim)
 target_compile_options(uap_sim PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
@@ -78,7 +79,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/uap_simConfig.cmake
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(t test_simulator test_perception test_generator test_metrics test_solution test_methods)
+  foreach(t test_simulator test_perception test_generator test_metrics test_solution test_methods test_experiments)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE uap_sim GTest::gtest_main)
     target_compile_options(${t} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

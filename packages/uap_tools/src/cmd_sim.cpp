@@ -3,6 +3,7 @@
 
 #include "uap_scenario/io.hpp"
 #include "uap_sim/evaluation.hpp"
+#include "uap_sim/experiments.hpp"
 #include "uap_sim/generator.hpp"
 #include "uap_sim/methods.hpp"
 #include "uap_sim/metrics.hpp"
@@ -221,6 +222,40 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out, bool
   }
 }
 
+struct ExperimentsArgs {
+  std::string plan;
+  std::string out;
+  bool quick = false;
+  int jobs = 1;
+  std::string shard;
+  bool quiet = false;
+};
+
+int run_experiments(const ExperimentsArgs& a) {
+  try {
+    const sim::ExperimentPlan plan = sim::load_experiment_plan(a.plan);
+    sim::ExperimentOptions o;
+    o.out = a.out;
+    o.quick = a.quick;
+    o.jobs = std::max(1, a.jobs);
+    o.progress = !a.quiet;
+    if (!a.shard.empty()) sim::parse_shard(a.shard, o.shard_index, o.shard_count);
+    const sim::ExperimentReport rep = sim::run_experiments(plan, o, std::cerr);
+    for (const auto& t : rep.tables) {
+      if (t.extension() != ".md") continue;
+      std::ifstream in(t);
+      std::cout << in.rdbuf() << "\n";
+    }
+    std::cout << "cells: " << rep.cells_total << " in the plan, " << rep.cells_run << " run now, " << rep.cells_reused
+              << " finished before, " << rep.cells_missing << " left to other shards or absent suites\n"
+              << "tables in " << (fs::path(a.out) / (a.quick ? "tables-quick" : "tables")).string() << "/\n";
+    return kOk;
+  } catch (const std::exception& e) {
+    std::cerr << "uap experiments: " << e.what() << "\n";
+    return kBadInput;
+  }
+}
+
 }  // namespace
 
 void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
@@ -271,6 +306,16 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   mg->add_option("--out", m->out, "merged result folder")->required();
   mg->add_flag("--json", m->json, "print summary.json instead of the table");
   out.push_back({mg, [m] { return run_merge(m->dirs, m->out, m->json); }});
+
+  auto x = std::make_shared<ExperimentsArgs>();
+  auto* xp = app.add_subcommand("experiments", "run an experiment plan (scenarios/experiments/paper.yaml): every table as Markdown + CSV");
+  xp->add_option("FILE", x->plan, "experiment plan (YAML)")->required();
+  xp->add_option("--out", x->out, "output folder: cells/, suites/, tables/ (finished cells are reused)")->required();
+  xp->add_flag("--quick", x->quick, "a few scenarios per suite and the tables marked quick (CI)");
+  xp->add_option("--jobs", x->jobs, "worker processes (default 1)");
+  xp->add_option("--shard", x->shard, "i/n: run the i-th of n disjoint sets of cells (tables show what is present)");
+  xp->add_flag("--quiet", x->quiet, "no progress bars");
+  out.push_back({xp, [x] { return run_experiments(*x); }});
 }
 
 }  // namespace uap::tools
