@@ -3,6 +3,8 @@
 
 #include "uap_refiner/nlp.hpp"
 
+#include <malloc.h>
+
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -113,7 +115,23 @@ struct Refiner::Solver {
   double time_limit_s = 0.05;  // per solve, enforced by RefinerNlp's iteration callback
 };
 
+namespace {
+// MUMPS allocates and frees its work arrays in every factorisation; with glibc's default dynamic
+// mmap threshold each of them is a fresh mmap, zeroed pages and a munmap (measured: a fifth of a
+// solve in the kernel). Keeping allocations up to 32 MiB on the heap, not trimmed below 64 MiB,
+// cut the median solve by about 20 % (bench_refiner). Process-wide, set once.
+void keep_solver_memory_on_the_heap() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 64 << 20);
+    mallopt(M_TOP_PAD, 16 << 20);
+  });
+}
+}  // namespace
+
 Refiner::Refiner(RefinerConfig config) : config_(std::move(config)), solver_(std::make_shared<Solver>()) {
+  keep_solver_memory_on_the_heap();
   // fails at construction, not in the first planning cycle, on a bad options file
   const std::lock_guard<std::mutex> lock(ipopt_mutex());
   solver_->app = make_ipopt_application(config_);
