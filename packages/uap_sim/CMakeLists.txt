@@ -79,7 +79,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/uap_simConfig.cmake
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(t test_simulator test_perception test_generator test_metrics test_solution test_methods test_experiments)
+  foreach(t test_simulator test_perception test_generator test_metrics test_solution test_methods test_experiments test_every_method)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE uap_sim GTest::gtest_main)
     target_compile_options(${t} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

@@ -13,6 +13,9 @@ find_package(uap_core REQUIRED)
 find_package(uap_scenario REQUIRED)
 find_package(uap_sim REQUIRED)
 find_package(uap_risk REQUIRED)
+find_package(uap_dds REQUIRED)
+find_package(uap_prediction REQUIRED)
+find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -23,14 +26,16 @@ add_library(uap_cli STATIC
   src/cmd_scenario.cpp
   src/cmd_sim.cpp
   src/cmd_risk.cpp
+  src/cmd_dds.cpp
+  src/cmd_prediction.cpp
   src/info.cpp
   src/render.cpp
   src/samples.cpp
 )
 target_include_directories(uap_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(uap_cli PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
-target_link_libraries(uap_cli PUBLIC uap_sim::uap_sim uap_risk::uap_risk uap_scenario::uap_scenario uap_core::uap_core
-  nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE PkgConfig::CAIROMM)
+target_link_libraries(uap_cli PUBLIC uap_dds::uap_dds uap_sim::uap_sim uap_prediction::uap_prediction uap_risk::uap_risk uap_scenario::uap_scenario uap_core::uap_core
+  nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE PkgConfig::CAIROMM yaml-cpp)
 
 add_executable(uap src/main.cpp)
 target_compile_options(uap PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
@@ -45,7 +50,7 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   get_filename_component(UAP_REPO_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
-  foreach(t test_cli test_samples test_sim_cli test_risk_cli)
+  foreach(t test_cli test_samples test_sim_cli test_risk_cli test_prediction_cli test_dds_cli)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE uap_cli GTest::gtest_main)
     target_compile_definitions(${t} PRIVATE

@@ -10,6 +10,9 @@
   <depend>uap_scenario</depend>
   <depend>uap_sim</depend>
   <depend>uap_risk</depend>
+  <depend>uap_dds</depend>
+  <depend>uap_prediction</depend>
+  <depend>yaml-cpp</depend>
   <depend>cli11</depend>
   <depend>nlohmann-json</depend>
   <depend>cairomm</depend>

@@ -2,6 +2,7 @@
 #include "uap_sim/methods.hpp"
 
 #include "uap_prediction/constant_velocity.hpp"
+#include "uap_prediction/network_predictor.hpp"
 #include "uap_risk/parameters.hpp"
 #include "uap_risk/risk_models.hpp"
 #include "uap_sampling_planner/sampling_planner.hpp"
@@ -53,6 +54,30 @@ std::filesystem::path resolve_config(const std::string& p) {
   return source_repo_root() / path;
 }
 
+// A predictor's means and weights with every covariance replaced by the deterministic one
+// (`covariance: fixed`): the "LAU only" / "EU only" rows keep the modes or members, not the spread.
+class FixedCovariancePredictor final : public core::Predictor {
+ public:
+  explicit FixedCovariancePredictor(std::unique_ptr<core::Predictor> inner) : inner_(std::move(inner)) {}
+  [[nodiscard]] std::string_view name() const override { return inner_->name(); }
+  [[nodiscard]] core::PredictionSet predict(const std::vector<core::ObservedObstacle>& observed, double t0_s,
+                                            int horizon_steps, double dt_s) override {
+    core::PredictionSet p = inner_->predict(observed, t0_s, horizon_steps, dt_s);
+    const core::Mat2 cov = core::default_deterministic_covariance();
+    for (core::ObstaclePrediction& o : p.obstacles) {
+      for (int m = 0; m < o.members(); ++m) {
+        for (int k = 0; k < o.modes(); ++k) {
+          for (int t = 0; t < o.steps(); ++t) o.at(m, k, t).cov = cov;
+        }
+      }
+    }
+    return p;
+  }
+
+ private:
+  std::unique_ptr<core::Predictor> inner_;
+};
+
 Registries& registries() {
   static Registries r = [] {
     Registries x;
@@ -91,6 +116,40 @@ Registries& registries() {
     }
     x.predictors["cv"] = [](const MethodSpec&, const MethodContext&) -> std::unique_ptr<core::Predictor> {
       return std::make_unique<prediction::ConstantVelocityPredictor>();
+    };
+    // The trained network / ensemble (`model`: the model folder, absolute or repository-relative;
+    // optional `members`: use the first M members; optional `covariance: fixed` replaces every
+    // predicted covariance by the deterministic one). Models are loaded once per process.
+    x.predictors["network"] = [](const MethodSpec& spec, const MethodContext& ctx) -> std::unique_ptr<core::Predictor> {
+      const auto it = spec.params.find("model");
+      if (it == spec.params.end()) throw std::runtime_error("method " + spec.name + ": the network predictor needs `model: DIR`");
+      if (ctx.scenario == nullptr) throw std::runtime_error("method " + spec.name + ": the network predictor needs the scenario's map");
+      int members = 0;
+      if (const auto m = spec.params.find("members"); m != spec.params.end()) {
+        try {
+          members = std::stoi(m->second);
+        } catch (const std::exception&) {
+          members = -1;
+        }
+        if (members < 1) throw std::runtime_error("method " + spec.name + ": members '" + m->second + "' is not a count >= 1");
+      }
+      static std::mutex mu;
+      static std::map<std::string, std::shared_ptr<const prediction::Ensemble>> loaded;
+      const std::string dir = resolve_config(it->second).string();
+      std::shared_ptr<const prediction::Ensemble> model;
+      {
+        const std::lock_guard<std::mutex> lock(mu);
+        auto& slot = loaded[dir + "#" + std::to_string(members)];
+        if (!slot) slot = prediction::Ensemble::load(dir, members);
+        model = slot;
+      }
+      auto net = std::make_unique<prediction::NetworkPredictor>(model, prediction::MapSegments::from_scenario(*ctx.scenario), spec.name);
+      const auto cov = spec.params.find("covariance");
+      if (cov == spec.params.end() || cov->second == "predicted") return net;
+      if (cov->second != "fixed") {
+        throw std::runtime_error("method " + spec.name + ": covariance '" + cov->second + "' is not predicted or fixed");
+      }
+      return std::make_unique<FixedCovariancePredictor>(std::move(net));
     };
     x.predictors["oracle"] = [](const MethodSpec& spec, const MethodContext& ctx) -> std::unique_ptr<core::Predictor> {
       if (ctx.scenario == nullptr) throw std::runtime_error("method " + spec.name + ": the oracle needs the scenario");

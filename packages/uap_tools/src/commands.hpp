@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace uap::tools {
@@ -25,5 +26,11 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out);
 
 /// `risk` (every uap_risk model on one JSON case).
 void add_risk_commands(CLI::App& app, std::vector<Command>& out);
+
+/// `dds-run` (the closed loop as three processes over Fast DDS, uap_dds).
+void add_dds_commands(CLI::App& app, std::vector<Command>& out);
+
+/// `train`, `eval-prediction` (uap_prediction); `command_line` is recorded in trained models.
+void add_prediction_commands(CLI::App& app, std::vector<Command>& out, const std::string& command_line);
 
 }  // namespace uap::tools

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 int main(int argc, char** argv) {
   using namespace uap::tools;
   CLI::App app{"uap: uncertainty-aware prediction and planning on CommonRoad scenarios"};
@@ -12,6 +14,10 @@ int main(int argc, char** argv) {
   add_scenario_commands(app, commands);
   add_sim_commands(app, commands);
   add_risk_commands(app, commands);
+  add_dds_commands(app, commands);
+  std::string command_line = "uap";
+  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+  add_prediction_commands(app, commands, command_line);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,52 @@
+# SAU&EU: deep ensemble of 10 SAU members, bootstrap-resampled training sets, independent seeds
+# (members 1..M give M = 2..10, `uap eval-prediction --members M`). Keys: README.md.
+name: sau_eu
+network:
+  head: sau
+  modes: 1
+  embedding: 16
+  encoder: 32
+  dynamics: 16
+  social_channels: 32
+  social_out: 8
+  map_channels: 8
+  map_features: 32
+  decoder: 48
+  sigma_floor_m: 0.05
+  leaky_slope: 0.1
+  features:
+    history_steps: 30
+    future_steps: 30
+    grid_lon: 13
+    grid_lat: 3
+    grid_cell_m: 6.0
+    map_px: 32
+    map_res_m: 1.5
+    map_ahead_m: 36.0
+    position_scale_m: 10.0
+data:
+  scenarios: /tmp/uap_prediction_data
+  generator_seed: 1
+  generator_command: uap generate --out /tmp/uap_prediction_data --preset paper --seed 1 --jobs 2
+  hold_out_rare: false
+  train:
+    stride_steps: 10
+    min_history_steps: 5
+    min_future_steps: 10
+    max_samples: 14000
+  validation:
+    stride_steps: 20
+    min_history_steps: 5
+    min_future_steps: 10
+    max_samples: 2000
+training:
+  strategy: two_phase
+  mse_epochs: 6
+  nll_epochs: 4
+  batch_size: 128
+  learning_rate: 0.003
+  grad_clip_norm: 10
+  seed: 1
+ensemble:
+  members: 10
+  resample: bootstrap

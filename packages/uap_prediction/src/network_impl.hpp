@@ -1,0 +1,66 @@
+// Internal (LibTorch): the torch module of PredictionNetwork, batches and the losses. Included only
+// by network.cpp and training.cpp.
+#pragma once
+
+#include "uap_prediction/network.hpp"
+
+#include <torch/torch.h>
+
+namespace uap::prediction {
+
+struct Batch {
+  torch::Tensor history;    ///< [B, H, 3]
+  torch::Tensor nb_history; ///< [N, H, 3]
+  torch::Tensor nb_index;   ///< [N] int64: b * cells + cell
+  torch::Tensor map;        ///< [B, 1, P, P]
+  torch::Tensor future;     ///< [B, T, 2] (dataset batches only)
+  torch::Tensor mask;       ///< [B, T]
+  std::int64_t size = 0;
+};
+
+/// Batch of dataset samples idx[begin, end).
+Batch make_batch(const Dataset& d, const std::vector<std::size_t>& idx, std::size_t begin, std::size_t end);
+Batch make_batch(const std::vector<AgentFeatures>& agents, const FeatureConfig& f);
+
+struct NetOutput {
+  torch::Tensor log_w;  ///< [B, K]
+  torch::Tensor mu;     ///< [B, K, T, 2] metres
+  torch::Tensor sx, sy, rho;  ///< [B, K, T] (undefined for deterministic heads)
+};
+
+struct WaleNetImpl : torch::nn::Module {
+  explicit WaleNetImpl(const NetworkConfig& c);
+  NetOutput forward(const Batch& b);
+  /// forward = head(decode(encode)): the parts, for the joint decoding of an ensemble.
+  struct Encoded {
+    torch::Tensor log_w;          ///< [B, K]
+    torch::Tensor decoder_input;  ///< [B K, context + K]
+  };
+  Encoded encode(const Batch& b);
+  torch::Tensor decode(const torch::Tensor& input, std::int64_t steps);
+  NetOutput head(const Batch& b, const torch::Tensor& log_w, const torch::Tensor& decoded);
+
+  NetworkConfig cfg;
+  torch::nn::Linear embed{nullptr}, dyn{nullptr}, map_fc{nullptr}, weights{nullptr}, out{nullptr};
+  torch::nn::GRU encoder{nullptr}, decoder{nullptr};
+  torch::nn::Conv2d soc1{nullptr}, soc2{nullptr}, map1{nullptr}, map2{nullptr}, map3{nullptr};
+  torch::Tensor dec_w_ih, dec_w_hh, dec_b_ih, dec_b_hh;  // the decoder GRU's parameters
+  std::int64_t social_flat = 0, map_flat = 0, context = 0;
+};
+TORCH_MODULE(WaleNet);
+
+struct PredictionNetwork::Impl {
+  NetworkConfig config;
+  mutable WaleNet net{nullptr};  // inference on a const network still runs the module
+};
+
+/// Per-step true bivariate normal NLL [B, K, T].
+torch::Tensor nll_per_step(const NetOutput& o, const torch::Tensor& future);
+/// Per-step squared error [B, K, T].
+torch::Tensor se_per_step(const NetOutput& o, const torch::Tensor& future);
+/// Masked mean over steps: [B, K, T] x mask [B, T] -> [B, K].
+torch::Tensor masked_step_mean(const torch::Tensor& per_step, const torch::Tensor& mask);
+
+RawPrediction to_raw(const NetOutput& o, const NetworkConfig& c);
+
+}  // namespace uap::prediction

@@ -1,0 +1,92 @@
+// `uap eval-prediction` and `uap train` through the binary: the shipped SAU model beats CV on a
+// fixed set of generated scenarios; missing / corrupt model files give exit 2 and name the file.
+#include "cli_run.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using uap::tools::testing::CliRun;
+using uap::tools::testing::run;
+
+const fs::path kModels = fs::path(UAP_REPO_ROOT) / "packages" / "uap_prediction" / "models";
+
+class PredictionCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::temp_directory_path() / ("uap_pred_cli_" + std::to_string(::getpid())));
+    fs::remove_all(*dir_);
+    // A fixed set: the same seed always gives the same 8 scenarios (2 of each kind).
+    const CliRun r = run("generate --out " + (*dir_ / "gen").string() + " --count 8 --seed 4242");
+    ASSERT_EQ(r.status, 0) << r.out;
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+  }
+  static fs::path* dir_;
+};
+fs::path* PredictionCli::dir_ = nullptr;
+
+TEST_F(PredictionCli, ShippedSauModelBeatsConstantVelocity) {
+  ASSERT_TRUE(fs::exists(kModels / "sau" / "model.yaml")) << "the shipped SAU model is missing: " << (kModels / "sau").string();
+  const CliRun r = run("eval-prediction --quiet --json --model " + (kModels / "sau").string() + " --scenarios " +
+                           (*dir_ / "gen").string() + " --stride 10",
+                       false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["rows"].size(), 2U);
+  const auto& cv = j["rows"][0];
+  const auto& sau = j["rows"][1];
+  EXPECT_EQ(cv["name"], "CV");
+  EXPECT_EQ(sau["name"], "sau");
+  ASSERT_GT(cv["samples"].get<int>(), 50);
+  EXPECT_EQ(cv["samples"], sau["samples"]);  // the same samples for both
+  EXPECT_LT(sau["ade"].get<double>(), cv["ade"].get<double>());
+  EXPECT_LT(sau["fde"].get<double>(), cv["fde"].get<double>());
+  EXPECT_LT(sau["nll"].get<double>(), cv["nll"].get<double>());
+}
+
+TEST_F(PredictionCli, MissingModelIsABadInputNamingTheFile) {
+  const fs::path nowhere = *dir_ / "no_model";
+  const CliRun r = run("eval-prediction --quiet --model " + nowhere.string() + " --scenarios " + (*dir_ / "gen").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find((nowhere / "model.yaml").string()), std::string::npos) << r.out;
+}
+
+TEST_F(PredictionCli, CorruptWeightsAreABadInputNamingTheFile) {
+  ASSERT_TRUE(fs::exists(kModels / "sau" / "model.yaml"));
+  const fs::path copy = *dir_ / "sau_corrupt";
+  fs::copy(kModels / "sau", copy, fs::copy_options::recursive);
+  {
+    std::ofstream out(copy / "member_00" / "weights.pt", std::ios::binary | std::ios::trunc);
+    out << "PK not really a zip";
+  }
+  const CliRun r = run("eval-prediction --quiet --model " + copy.string() + " --scenarios " + (*dir_ / "gen").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find((copy / "member_00" / "weights.pt").string()), std::string::npos) << r.out;
+}
+
+TEST_F(PredictionCli, TrainRejectsABadConfigNamingTheKey) {
+  const fs::path cfg = *dir_ / "bad.yaml";
+  {
+    std::ofstream out(cfg);
+    out << "name: x\nnetwork:\n  head: sau\n  modes: 3\n";
+  }
+  const CliRun r = run("train --quiet --config " + cfg.string() + " --data " + (*dir_ / "gen").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("bad.yaml"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("modes"), std::string::npos) << r.out;
+  const CliRun h = run("train --help");
+  EXPECT_EQ(h.status, 0);
+  EXPECT_NE(h.out.find("--jobs"), std::string::npos);
+}
+
+}  // namespace
