@@ -50,7 +50,7 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   get_filename_component(UAP_REPO_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
-  foreach(t test_cli test_samples test_sim_cli test_risk_cli test_prediction_cli test_dds_cli)
+  foreach(t test_cli test_samples test_sim_cli test_risk_cli test_prediction_cli test_dds_cli test_experiments_cli)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE uap_cli GTest::gtest_main)
     target_compile_definitions(${t} PRIVATE

@@ -270,12 +270,15 @@ std::vector<fs::path> suite_scenarios(const ExperimentSuite& s, const Experiment
   present = true;
   fs::path source = s.scenarios;
   if (s.generate) {
-    source = o.out / "suites" / s.name;
+    // --quick generates a small dataset with the same seed (5 per test scenario, split 3:1:1)
+    // instead of the whole suite; its scenarios are spread over every kind as the full suite's
+    const int count = o.quick ? std::max(5, 5 * s.quick_count) : s.count;
+    source = o.out / "suites" / (o.quick ? s.name + "-quick" : s.name);
     if (!fs::exists(source / "split.json")) {
-      log << "experiments: generating suite " << s.name << " (" << s.count << " scenarios, seed " << s.seed << ")\n";
+      log << "experiments: generating suite " << s.name << " (" << count << " scenarios, seed " << s.seed << ")\n";
       DatasetRequest req;
       req.out = source;
-      req.count = s.count;
+      req.count = count;
       req.seed = s.seed;
       req.jobs = std::max(1, o.jobs);
       (void)generate_dataset(req, o.progress ? &log : nullptr);

@@ -1,0 +1,71 @@
+// `uap experiments scenarios/experiments/paper.yaml --quick`: every paper table as Markdown and
+// CSV, with a line for every row x suite x planner x perception of the plan (issue 9's CI check).
+#include "cli_run.hpp"
+
+#include "uap_sim/experiments.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using uap::tools::testing::run;
+
+namespace {
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(ExperimentsCli, QuickPaperPlanWritesEveryTableWithItsRowsAndColumns) {
+  const fs::path plan_file = fs::path(UAP_REPO_ROOT) / "scenarios/experiments/paper.yaml";
+  const fs::path out = fs::temp_directory_path() / ("uap_paper_quick_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const auto r = run("experiments " + plan_file.string() + " --quick --jobs 2 --quiet --out " + out.string(), false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("cells: "), std::string::npos) << r.out;
+
+  const uap::sim::ExperimentPlan plan = uap::sim::load_experiment_plan(plan_file);
+  const bool real_present = fs::exists(UAP_SHARED_SCENARIOS);
+  for (const std::string name : {"table2", "table3", "table4", "table5", "table6", "table7"}) {
+    const auto t = std::find_if(plan.tables.begin(), plan.tables.end(), [&](const auto& x) { return x.name == name; });
+    ASSERT_NE(t, plan.tables.end()) << name << " missing from paper.yaml";
+    const fs::path md = out / "tables-quick" / (name + ".md");
+    const fs::path csv = out / "tables-quick" / (name + ".csv");
+    ASSERT_TRUE(fs::exists(md)) << md;
+    ASSERT_TRUE(fs::exists(csv)) << csv;
+    const std::string text = read(csv);
+    EXPECT_EQ(text.substr(0, text.find('\n')),
+              "table,row,method,suite,planner,perception,n,sr,sr_lo,sr_hi,cr,cr_lo,cr_hi,as_mps,as_lo,as_hi,"
+              "plan_ms_mean,paper_sr,paper_cr,paper_as");
+    const std::string mdtext = read(md);
+    for (const auto& row : t->rows) {
+      for (const auto& suite : t->suites) {
+        if (suite == "real" && !real_present) continue;
+        for (const auto& planner : t->planners) {
+          for (const auto& perception : t->perceptions) {
+            const std::string key = name + ",\"" + row.label + "\"," + row.method + "," + suite + "," + planner + "," +
+                                    perception + ",";
+            EXPECT_NE(text.find(key), std::string::npos) << key << " not in " << csv;
+          }
+        }
+      }
+      EXPECT_NE(mdtext.find("| " + row.label + " | "), std::string::npos) << row.label << " not in " << md;
+    }
+    EXPECT_EQ(mdtext.find("not run yet"), std::string::npos) << md;
+  }
+  // the paper's own figures stand beside ours: Table 6's comprehensive row
+  EXPECT_NE(read(out / "tables-quick/table6.csv").find(",0.914,0.078,5.816"), std::string::npos);
+  fs::remove_all(out);
+}
+
+}  // namespace
