@@ -25,6 +25,14 @@ double gaussian_nll(const core::Vec2& d, const core::Mat2& cov) {
 
 }  // namespace
 
+MetricsAccumulator::MetricsAccumulator(std::vector<double> probe_scales)
+    : probe_1_(probe_scales.size(), 0.0), probe_2_(probe_scales.size(), 0.0) {
+  for (const double v : probe_scales) {
+    if (!std::isfinite(v) || v <= 0.0) throw std::invalid_argument("MetricsAccumulator: probe scales must be finite and > 0");
+  }
+  sum_.probe_scales = std::move(probe_scales);
+}
+
 void MetricsAccumulator::add(const core::ObstaclePrediction& p, const std::vector<core::Vec2>& truth) {
   const int T = static_cast<int>(truth.size());
   if (T < 1 || T > p.steps()) throw std::invalid_argument("MetricsAccumulator::add: truth length must be in [1, steps]");
@@ -40,12 +48,13 @@ void MetricsAccumulator::add(const core::ObstaclePrediction& p, const std::vecto
     const core::Vec2& y = truth[static_cast<std::size_t>(t)];
     core::Vec2 mean = core::Vec2::Zero();
     for (int c = 0; c < C; ++c) mean += pi[static_cast<std::size_t>(c)] * p.at(c / K, c % K, t).mean;
-    core::Mat2 cov = core::Mat2::Zero();
+    core::Mat2 within = core::Mat2::Zero(), between = core::Mat2::Zero();
     double lmax = -std::numeric_limits<double>::infinity();
     for (int c = 0; c < C; ++c) {
       const core::Gaussian2& g = p.at(c / K, c % K, t);
       const core::Vec2 dm = g.mean - mean;
-      cov += pi[static_cast<std::size_t>(c)] * (g.cov + dm * dm.transpose());
+      within += pi[static_cast<std::size_t>(c)] * g.cov;
+      between += pi[static_cast<std::size_t>(c)] * (dm * dm.transpose());
       const double n = gaussian_nll(y - g.mean, g.cov);
       c_ade[static_cast<std::size_t>(c)] += (y - g.mean).norm();
       c_nll[static_cast<std::size_t>(c)] += n;
@@ -59,9 +68,17 @@ void MetricsAccumulator::add(const core::ObstaclePrediction& p, const std::vecto
     ade += (y - mean).norm();
     if (t == T - 1) sum_.fde += (y - mean).norm();
     const core::Vec2 d = y - mean;
+    const core::Mat2 cov = within + between;
     const double d2 = d.dot(cov.inverse() * d);
     sum_.inside_1sigma += d2 <= 1.0 ? 1.0 : 0.0;
     sum_.inside_2sigma += d2 <= 4.0 ? 1.0 : 0.0;
+    for (std::size_t i = 0; i < probe_1_.size(); ++i) {
+      const double s2 = sum_.probe_scales[i] * sum_.probe_scales[i];
+      const core::Mat2 scaled = s2 * within + between;
+      const double e2 = d.dot(scaled.inverse() * d);
+      probe_1_[i] += e2 <= 1.0 ? 1.0 : 0.0;
+      probe_2_[i] += e2 <= 4.0 ? 1.0 : 0.0;
+    }
     steps_ += 1.0;
   }
   sum_.ade += ade / T;
@@ -97,6 +114,18 @@ void MetricsAccumulator::add(const core::ObstaclePrediction& p, const std::vecto
 }
 
 void MetricsAccumulator::merge(const MetricsAccumulator& o) {
+  if (sum_.probe_scales.empty() && steps_ == 0) {
+    sum_.probe_scales = o.sum_.probe_scales;
+    probe_1_.assign(o.probe_1_.size(), 0.0);
+    probe_2_.assign(o.probe_2_.size(), 0.0);
+  }
+  if (o.steps_ > 0 && o.sum_.probe_scales != sum_.probe_scales) {
+    throw std::invalid_argument("MetricsAccumulator::merge: different sigma-scale probes");
+  }
+  for (std::size_t i = 0; i < probe_1_.size() && o.steps_ > 0; ++i) {
+    probe_1_[i] += o.probe_1_[i];
+    probe_2_[i] += o.probe_2_[i];
+  }
   implausible_samples += o.implausible_samples;
   sum_.samples += o.sum_.samples;
   sum_.ade += o.sum_.ade;
@@ -123,12 +152,34 @@ PredictionMetrics MetricsAccumulator::finish() const {
   if (steps_ > 0) {
     r.inside_1sigma /= steps_;
     r.inside_2sigma /= steps_;
+    for (std::size_t i = 0; i < probe_1_.size(); ++i) {
+      r.probe_inside_1sigma.push_back(probe_1_[i] / steps_);
+      r.probe_inside_2sigma.push_back(probe_2_[i] / steps_);
+    }
   }
   return r;
 }
 
+std::size_t best_sigma_scale(const PredictionMetrics& m) {
+  if (m.probe_scales.empty() || m.probe_inside_1sigma.size() != m.probe_scales.size()) {
+    throw std::invalid_argument("best_sigma_scale: no calibration probe was measured");
+  }
+  const double g1 = 1.0 - std::exp(-0.5), g2 = 1.0 - std::exp(-2.0);
+  std::size_t best = 0;
+  double best_err = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < m.probe_scales.size(); ++i) {
+    const double e1 = m.probe_inside_1sigma[i] - g1, e2 = m.probe_inside_2sigma[i] - g2;
+    const double err = e1 * e1 + e2 * e2;
+    if (err < best_err) {
+      best_err = err;
+      best = i;
+    }
+  }
+  return best;
+}
+
 MetricsAccumulator evaluate_scenario(const scenario::Scenario& s, core::Predictor& predictor, const PredictionEvalConfig& cfg) {
-  MetricsAccumulator acc;
+  MetricsAccumulator acc(cfg.sigma_scale_probe);
   std::size_t& implausible_ = acc.implausible_samples;
   int last = 0;
   for (const auto& ob : s.obstacles) {
@@ -196,7 +247,7 @@ MetricsAccumulator evaluate_scenario(const scenario::Scenario& s, core::Predicto
 PredictionMetrics evaluate_predictions(const std::vector<std::filesystem::path>& files, const PredictorForScenario& make,
                                        const PredictionEvalConfig& cfg, std::vector<std::string>* skipped,
                                        const std::function<void(std::size_t, std::size_t)>& progress) {
-  MetricsAccumulator total;
+  MetricsAccumulator total(cfg.sigma_scale_probe);
   for (std::size_t i = 0; i < files.size(); ++i) {
     const scenario::Scenario s = scenario::read_scenario(files[i]);
     if (std::abs(s.dt - 0.1) > 1e-9) {

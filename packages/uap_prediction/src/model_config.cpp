@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -174,8 +175,16 @@ ModelConfig parse_model_config(const std::string& yaml, const std::string& file)
           else if (s == "shuffle") m.ensemble.resample = Resample::shuffle;
           else c.fail(key, "'" + s + "' is not bootstrap or shuffle");
         } else c.fail(key, "unknown key");
+      } else if (section == "calibration") {
+        CalibrationConfig& q = m.calibration;
+        if (k == "sigma_scale") q.sigma_scale = get<double>(v, key, c);
+        else if (k == "fitted_on") q.fitted_on = get<std::string>(v, key, c);
+        else if (k == "validation_inside_1sigma") q.validation_inside_1sigma = get<double>(v, key, c);
+        else if (k == "validation_inside_2sigma") q.validation_inside_2sigma = get<double>(v, key, c);
+        else if (k == "command") continue;  // recorded
+        else c.fail(key, "unknown key");
       } else {
-        c.fail(section, "unknown section (name, network, data, training, ensemble)");
+        c.fail(section, "unknown section (name, network, data, training, ensemble, calibration)");
       }
     }
   }
@@ -201,6 +210,9 @@ ModelConfig parse_model_config(const std::string& yaml, const std::string& file)
   if (!(t.learning_rate > 0.0)) c.fail("training.learning_rate", "must be > 0");
   if (!(t.grad_clip_norm > 0.0)) c.fail("training.grad_clip_norm", "must be > 0");
   if (m.ensemble.members < 1 || m.ensemble.members > 64) c.fail("ensemble.members", "must be in [1, 64]");
+  if (!std::isfinite(m.calibration.sigma_scale) || m.calibration.sigma_scale <= 0.0 || m.calibration.sigma_scale > 10.0) {
+    c.fail("calibration.sigma_scale", "must be a finite number in (0, 10]");
+  }
   return m;
 }
 
@@ -264,7 +276,16 @@ std::string to_yaml(const ModelConfig& m) {
   e << YAML::Key << "ensemble" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "members" << YAML::Value << m.ensemble.members;
   e << YAML::Key << "resample" << YAML::Value << (m.ensemble.resample == Resample::bootstrap ? "bootstrap" : "shuffle");
-  e << YAML::EndMap << YAML::EndMap;
+  e << YAML::EndMap;
+  const CalibrationConfig& q = m.calibration;
+  if (q.sigma_scale != 1.0 || !q.fitted_on.empty()) {
+    e << YAML::Key << "calibration" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "sigma_scale" << YAML::Value << q.sigma_scale;
+    e << YAML::Key << "fitted_on" << YAML::Value << q.fitted_on;
+    e << YAML::Key << "validation_inside_1sigma" << YAML::Value << q.validation_inside_1sigma;
+    e << YAML::Key << "validation_inside_2sigma" << YAML::Value << q.validation_inside_2sigma << YAML::EndMap;
+  }
+  e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }
 

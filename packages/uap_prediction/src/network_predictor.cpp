@@ -91,6 +91,7 @@ core::PredictionSet NetworkPredictor::predict(const std::vector<core::ObservedOb
   const int M = model_->members(), K = cfg.network.modes, T = fc.future_steps;
   const bool deterministic = cfg.network.head == HeadKind::deterministic;
   const core::Mat2 det_cov = core::default_deterministic_covariance();
+  const double sigma_scale = cfg.calibration.sigma_scale;  // post-hoc calibration (model.yaml)
   for (std::size_t a = 0; a < agents.size(); ++a) {
     const core::ObservedObstacle& o = observed[which[a]];
     const core::State& now = latest[a]->state;
@@ -116,7 +117,7 @@ core::PredictionSet NetworkPredictor::predict(const std::vector<core::ObservedOb
             const core::Vec2 mu(q[0], q[1]);
             core::Mat2 cov = det_cov;
             if (!deterministic) {
-              const double sx = q[2], sy = q[3], rho = q[4];
+              const double sx = sigma_scale * q[2], sy = sigma_scale * q[3], rho = q[4];
               core::Mat2 local;
               local << sx * sx, rho * sx * sy, rho * sx * sy, sy * sy;
               cov = frame.cov_to_world(local);

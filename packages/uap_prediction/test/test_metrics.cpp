@@ -90,6 +90,37 @@ TEST(Metrics, CalibrationOfACorrectGaussianIsTheChiSquareMass) {
   EXPECT_NEAR(m.inside_2sigma, 1.0 - std::exp(-2.0), 0.02);
 }
 
+TEST(Metrics, TheSigmaScaleProbeRecoversTheScaleOfAnOverdispersedGaussian) {
+  // Predicted sigmas 1.6 times the truth's: inside 1 sigma far too often, until scaled by ~1/1.6.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<double> grid;
+  for (int i = 30; i <= 160; ++i) grid.push_back(i / 100.0);
+  MetricsAccumulator acc(grid), other(grid);
+  for (int i = 0; i < 6000; ++i) {
+    core::ObstaclePrediction p(1, core::ObstacleType::car, 4.5, 1.8, 1, 1, 1);
+    p.set_weight(0, 0, 1.0);
+    p.at(0, 0, 0).mean = core::Vec2::Zero();
+    p.at(0, 0, 0).cov = core::Mat2::Identity() * (1.6 * 1.6);
+    (i % 2 == 0 ? acc : other).add(p, {core::Vec2(n(rng), n(rng))});
+  }
+  acc.merge(other);
+  const PredictionMetrics m = acc.finish();
+  ASSERT_EQ(m.probe_scales.size(), grid.size());
+  EXPECT_GT(m.inside_1sigma, 0.7);
+  const std::size_t best = best_sigma_scale(m);
+  EXPECT_NEAR(m.probe_scales[best], 1.0 / 1.6, 0.04);
+  EXPECT_NEAR(m.probe_inside_1sigma[best], 1.0 - std::exp(-0.5), 0.03);
+  EXPECT_NEAR(m.probe_inside_2sigma[best], 1.0 - std::exp(-2.0), 0.03);
+  // The probe at scale 1 is the unscaled calibration.
+  EXPECT_DOUBLE_EQ(m.probe_inside_1sigma[70], m.inside_1sigma);
+  EXPECT_THROW((void)best_sigma_scale(MetricsAccumulator().finish()), std::invalid_argument);
+  EXPECT_THROW((void)MetricsAccumulator({0.5, -1.0}), std::invalid_argument);
+  MetricsAccumulator different({0.5});
+  different.add(line_prediction(1, 1, 3, {0.0}, {1.0}), line_truth(3, 0.5));
+  EXPECT_THROW(acc.merge(different), std::invalid_argument);
+}
+
 TEST(Metrics, ConstantVelocityIsExactOnConstantSpeedAndWrongOnBraking) {
   const scenario::Scenario s = test::straight_road(6, 90);
   PredictionEvalConfig cfg;

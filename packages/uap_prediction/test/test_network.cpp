@@ -297,5 +297,51 @@ TEST(NetworkPredictor, WorldOutputFollowsARotatedAndShiftedScene) {
   EXPECT_THROW((void)pa.predict(observe_recorded(a, 20, 30), 2.0, 25, 0.2), std::invalid_argument);
 }
 
+TEST(NetworkPredictor, TheCalibratedSigmaScaleScalesEveryCovarianceAndNoMean) {
+  ModelConfig m = tiny_config(HeadKind::sau, 1, Strategy::two_phase);
+  ModelConfig scaled = m;
+  scaled.calibration.sigma_scale = 0.6;
+  std::vector<PredictionNetwork> a, b;
+  a.emplace_back(m.network, 5);
+  b.emplace_back(m.network, 5);
+  const auto plain = std::make_shared<const Ensemble>(m, std::move(a));
+  const auto calibrated = std::make_shared<const Ensemble>(scaled, std::move(b));
+  const scenario::Scenario sc = test::straight_road(3, 60, 0.4);
+  NetworkPredictor pp(plain, MapSegments::from_scenario(sc)), pc(calibrated, MapSegments::from_scenario(sc));
+  const auto x = pp.predict(observe_recorded(sc, 20, 30), 2.0, 20, 0.1);
+  const auto y = pc.predict(observe_recorded(sc, 20, 30), 2.0, 20, 0.1);
+  ASSERT_EQ(x.obstacles.size(), 3U);
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (int t = 0; t < 20; ++t) {
+      EXPECT_EQ(x.obstacles[i].at(0, 0, t).mean, y.obstacles[i].at(0, 0, t).mean);
+      EXPECT_NEAR((y.obstacles[i].at(0, 0, t).cov - 0.36 * x.obstacles[i].at(0, 0, t).cov).norm(), 0.0,
+                  1e-9 * (1.0 + x.obstacles[i].at(0, 0, t).cov.norm()));
+    }
+  }
+}
+
+TEST(ModelFiles, CalibrationRoundTripsAndBadScalesAreRefused) {
+  ModelConfig m = tiny_config(HeadKind::sau, 1, Strategy::two_phase);
+  m.calibration.sigma_scale = 0.67;
+  m.calibration.fitted_on = "data:validation";
+  m.calibration.validation_inside_1sigma = 0.41;
+  const ModelConfig back = parse_model_config(to_yaml(m), "m.yaml");
+  EXPECT_DOUBLE_EQ(back.calibration.sigma_scale, 0.67);
+  EXPECT_EQ(back.calibration.fitted_on, "data:validation");
+  EXPECT_DOUBLE_EQ(back.calibration.validation_inside_1sigma, 0.41);
+  EXPECT_DOUBLE_EQ(parse_model_config(to_yaml(tiny_config(HeadKind::sau, 1, Strategy::two_phase)), "m.yaml").calibration.sigma_scale,
+                   1.0);
+  for (const char* bad : {"0", "-1", ".nan", "11", "abc"}) {
+    const std::string text = to_yaml(tiny_config(HeadKind::sau, 1, Strategy::two_phase)) + "calibration: {sigma_scale: " + bad + "}\n";
+    try {
+      (void)parse_model_config(text, "model.yaml");
+      ADD_FAILURE() << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("calibration.sigma_scale"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("model.yaml"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace uap::prediction

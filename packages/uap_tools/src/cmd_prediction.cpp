@@ -483,6 +483,89 @@ int run_eval_prediction(const EvalArgs& a) {
   }
 }
 
+// ------------------------------------------------------------------ calibrate
+struct CalibrateArgs {
+  std::vector<std::string> models;
+  std::string scenarios;
+  int stride = 20;
+  int max_per_scenario = 0;
+  bool dry_run = false;
+  bool quiet = false;
+  std::string command_line;
+};
+
+// Temperature scaling: measure, on the validation split, the 1 sigma / 2 sigma calibration under
+// sigma scales 0.30 .. 1.60 (relative to the model's current scale) and write the best into
+// model.yaml's `calibration:` section, which NetworkPredictor applies.
+int run_calibrate(const CalibrateArgs& a) {
+  try {
+    std::vector<double> grid;
+    for (int i = 30; i <= 160; ++i) grid.push_back(i / 100.0);
+    std::cout << std::left << std::setw(22) << "model" << std::right << std::setw(10) << "scale" << std::setw(10) << "new"
+              << std::setw(10) << "in1s" << std::setw(10) << "in2s" << std::setw(10) << "new in1s" << std::setw(10)
+              << "new in2s" << "\n";
+    int failures = 0;
+    for (const std::string& dir : a.models) {
+      const auto model = pr::Ensemble::load(dir);
+      const pr::ModelConfig& mc = model->config();
+      if (mc.network.head == pr::HeadKind::deterministic) {
+        std::cerr << "uap calibrate: " << dir << ": a deterministic head predicts no sigma; nothing to calibrate\n";
+        ++failures;
+        continue;
+      }
+      std::string scen = a.scenarios;
+      if (scen.empty()) {
+        if (mc.data.scenarios.empty()) throw std::invalid_argument(dir + ": model.yaml names no data.scenarios; pass --scenarios");
+        scen = mc.data.scenarios + ":validation";
+      }
+      const std::vector<fs::path> files = pr::resolve_scenarios(scen);
+      pr::PredictionEvalConfig cfg;
+      cfg.horizon_steps = mc.network.features.future_steps;
+      cfg.stride_steps = a.stride;
+      cfg.max_samples_per_scenario = a.max_per_scenario;
+      cfg.sigma_scale_probe = grid;
+      const pr::PredictionMetrics m = pr::evaluate_predictions(
+          files,
+          [model](const scenario::Scenario& s) {
+            return std::make_unique<pr::NetworkPredictor>(model, pr::MapSegments::from_scenario(s));
+          },
+          cfg, nullptr, [&a, &mc](std::size_t done, std::size_t total) {
+            if (!a.quiet && ::isatty(STDERR_FILENO) != 0) {
+              std::cerr << "\r" << mc.name << ": " << done << "/" << total << " scenarios" << (done == total ? "\n" : "") << std::flush;
+            }
+          });
+      if (m.samples == 0) throw std::invalid_argument(scen + ": no sample to calibrate on");
+      const std::size_t best = pr::best_sigma_scale(m);
+      const double old_scale = mc.calibration.sigma_scale;
+      const double new_scale = old_scale * grid[best];
+      std::cout << std::left << std::setw(22) << mc.name << std::right << std::setw(10) << fmt(old_scale, 2) << std::setw(10)
+                << fmt(new_scale, 3) << std::setw(10) << fmt(m.inside_1sigma, 3) << std::setw(10) << fmt(m.inside_2sigma, 3)
+                << std::setw(10) << fmt(m.probe_inside_1sigma[best], 3) << std::setw(10) << fmt(m.probe_inside_2sigma[best], 3)
+                << (best == 0 || best + 1 == grid.size() ? "  (at the edge of the searched range)" : "") << "\n";
+      if (a.dry_run) continue;
+      const fs::path file = fs::path(dir) / pr::kModelFile;
+      YAML::Node root = YAML::LoadFile(file.string());
+      YAML::Node c;
+      c["sigma_scale"] = new_scale;
+      c["fitted_on"] = scen;
+      c["validation_inside_1sigma"] = m.probe_inside_1sigma[best];
+      c["validation_inside_2sigma"] = m.probe_inside_2sigma[best];
+      c["command"] = a.command_line;
+      root["calibration"] = c;
+      YAML::Emitter em;
+      em << root;
+      const std::string text = std::string(em.c_str()) + "\n";
+      (void)pr::parse_model_config(text, file.string());  // never write what cannot be read back
+      core::write_file_atomically(file, text);
+    }
+    if (a.dry_run) std::cout << "(dry run: no model.yaml written)\n";
+    return failures > 0 ? kBadInput : kOk;
+  } catch (const std::exception& e) {
+    std::cerr << "uap calibrate: " << e.what() << "\n";
+    return kBadInput;
+  }
+}
+
 }  // namespace
 
 void add_prediction_commands(CLI::App& app, std::vector<Command>& out, const std::string& command_line) {
@@ -512,6 +595,18 @@ void add_prediction_commands(CLI::App& app, std::vector<Command>& out, const std
   ev->add_flag("--json", e->json, "print JSON (keys: docs/cli.md)");
   ev->add_flag("--quiet", e->quiet, "no progress output");
   out.push_back({ev, [e] { return run_eval_prediction(*e); }});
+
+  auto c = std::make_shared<CalibrateArgs>();
+  c->command_line = command_line;
+  auto* cal = app.add_subcommand("calibrate",
+                                 "fit each model's sigma scale on the validation split (temperature scaling) and record it in model.yaml");
+  cal->add_option("--model", c->models, "model folder(s); repeat or comma-separate")->delimiter(',')->required();
+  cal->add_option("--scenarios", c->scenarios, "scenarios to fit on (default: the model's data.scenarios, validation split)");
+  cal->add_option("--stride", c->stride, "evaluate every this many steps (default 20)");
+  cal->add_option("--max-samples-per-scenario", c->max_per_scenario, "cap per scenario file (default none)");
+  cal->add_flag("--dry-run", c->dry_run, "print the fit, write nothing");
+  cal->add_flag("--quiet", c->quiet, "no progress output");
+  out.push_back({cal, [c] { return run_calibrate(*c); }});
 }
 
 }  // namespace uap::tools

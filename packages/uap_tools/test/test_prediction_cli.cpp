@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <fstream>
 #include <unistd.h>
 
@@ -90,3 +92,40 @@ TEST_F(PredictionCli, TrainRejectsABadConfigNamingTheKey) {
 }
 
 }  // namespace
+
+TEST_F(PredictionCli, CalibrateFitsTheSigmaScaleAndRecordsItInModelYaml) {
+  // A copy of the shipped SAU model, reset to scale 1: the fit on the fixed scenarios must bring
+  // the 1 sigma fraction near the Gaussian's, and eval-prediction must then measure that.
+  const fs::path copy = *dir_ / "sau_calib";
+  fs::copy(kModels / "sau", copy, fs::copy_options::recursive);
+  {
+    std::ifstream in(copy / "model.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    text = text.substr(0, text.find("calibration:"));
+    std::ofstream out(copy / "model.yaml", std::ios::trunc);
+    out << text;
+  }
+  const std::string scen = " --scenarios " + (*dir_ / "gen").string();
+  const CliRun dry = run("calibrate --quiet --dry-run --model " + copy.string() + scen);
+  ASSERT_EQ(dry.status, 0) << dry.out;
+  EXPECT_NE(dry.out.find("dry run"), std::string::npos) << dry.out;
+  {
+    std::ifstream in(copy / "model.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    EXPECT_EQ(ss.str().find("calibration:"), std::string::npos) << "--dry-run wrote model.yaml";
+  }
+  const CliRun fit = run("calibrate --quiet --model " + copy.string() + scen);
+  ASSERT_EQ(fit.status, 0) << fit.out;
+  const auto before = nlohmann::json::parse(run("eval-prediction --quiet --json --no-cv --model " + (kModels / "sau").string() + scen, false).out);
+  const auto after = nlohmann::json::parse(run("eval-prediction --quiet --json --no-cv --model " + copy.string() + scen, false).out);
+  const double in1 = after["rows"][0]["inside_1sigma"].get<double>();
+  EXPECT_NEAR(in1, 1.0 - std::exp(-0.5), 0.06) << fit.out;
+  EXPECT_DOUBLE_EQ(after["rows"][0]["ade"].get<double>(), before["rows"][0]["ade"].get<double>());  // means unchanged
+  // A deterministic head has no sigma: a bad input, and its model.yaml is left alone.
+  const CliRun det = run("calibrate --quiet --model " + (kModels / "deterministic").string() + scen);
+  EXPECT_EQ(det.status, 2);
+  EXPECT_NE(det.out.find("deterministic"), std::string::npos) << det.out;
+}

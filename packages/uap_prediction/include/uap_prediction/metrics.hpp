@@ -33,11 +33,17 @@ struct PredictionMetrics {
   double min_ade = 0, min_fde = 0, min_nll = 0;
   double inside_1sigma = 0, inside_2sigma = 0;  ///< fractions of all evaluated steps
   double mode_entropy = 0;
+  /// Calibration under scaled sigmas (PredictionEvalConfig::sigma_scale_probe): for each scale s,
+  /// the fractions inside 1 sigma / 2 sigma when every component's covariance is multiplied by s^2.
+  std::vector<double> probe_scales, probe_inside_1sigma, probe_inside_2sigma;
 };
 
 /// Accumulates per-sample errors; finish() gives the means.
 class MetricsAccumulator {
  public:
+  MetricsAccumulator() = default;
+  /// Also counts calibration under each of these sigma scales (see PredictionMetrics).
+  explicit MetricsAccumulator(std::vector<double> probe_scales);
   /// `truth`: the ground-truth positions at the prediction's steps 0..T-1 (T = truth.size() <= steps).
   void add(const core::ObstaclePrediction& p, const std::vector<core::Vec2>& truth);
   [[nodiscard]] PredictionMetrics finish() const;
@@ -48,6 +54,7 @@ class MetricsAccumulator {
  private:
   PredictionMetrics sum_;
   double steps_ = 0;
+  std::vector<double> probe_1_, probe_2_;
 };
 
 struct PredictionEvalConfig {
@@ -56,7 +63,12 @@ struct PredictionEvalConfig {
   int min_history_steps = 5;    ///< recorded history points a target needs
   int stride_steps = 10;        ///< one evaluation time every this many steps
   int max_samples_per_scenario = 0;  ///< > 0: cap per file (evenly over its time steps)
+  std::vector<double> sigma_scale_probe;  ///< sigma scales to also measure calibration under (uap calibrate)
 };
+
+/// The sigma scale whose calibration is closest to the Gaussian's (least squares over the 1 sigma
+/// and 2 sigma fractions against 1 - e^-1/2 and 1 - e^-2); index into m.probe_scales.
+[[nodiscard]] std::size_t best_sigma_scale(const PredictionMetrics& m);
 
 using PredictorForScenario = std::function<std::unique_ptr<core::Predictor>(const scenario::Scenario&)>;
 

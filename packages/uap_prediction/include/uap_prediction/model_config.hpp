@@ -63,12 +63,23 @@ struct DataSource {
   bool hold_out_rare = false;        ///< leave rare-behaviour obstacles out of the training targets
 };
 
+/// Post-hoc calibration of a trained model (temperature scaling): every predicted sigma is
+/// multiplied by `sigma_scale`, fitted by `uap calibrate` on the validation split so that the
+/// ground truth falls inside the 1 sigma / 2 sigma ellipses as often as a Gaussian's (39 % / 86 %).
+struct CalibrationConfig {
+  double sigma_scale = 1.0;
+  std::string fitted_on;                ///< the scenarios it was fitted on (recorded)
+  double validation_inside_1sigma = 0;  ///< after scaling, on those scenarios (recorded)
+  double validation_inside_2sigma = 0;
+};
+
 struct ModelConfig {
   std::string name;
   NetworkConfig network;
   DataSource data;
   TrainingConfig training;
   EnsembleConfig ensemble;
+  CalibrationConfig calibration;  ///< model.yaml's `calibration:` (absent: sigma_scale 1)
 };
 
 /// Reads a model config. Unknown keys and bad values throw std::runtime_error naming the file and key.

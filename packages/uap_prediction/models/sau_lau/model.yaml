@@ -55,3 +55,9 @@ produced_by:
   data: /tmp/uap_prediction_data
   generator_seed: 1
   generator_command: uap generate --out /tmp/uap_prediction_data --preset paper --seed 1 --jobs 2
+calibration:
+  sigma_scale: 0.71999999999999997
+  fitted_on: /tmp/uap_prediction_data:validation
+  validation_inside_1sigma: 0.43404726208324407
+  validation_inside_2sigma: 0.80817210442397847
+  command: uap calibrate --model packages/uap_prediction/models/sau,packages/uap_prediction/models/sau_spt,packages/uap_prediction/models/sau_lau,packages/uap_prediction/models/sau_lau_spt,packages/uap_prediction/models/sau_lau_wta,packages/uap_prediction/models/sau_eu,packages/uap_prediction/models/sau_eu_noboot,packages/uap_prediction/models/sau_lau_eu,packages/uap_prediction/models/sau_lau_eu_noboot --scenarios /tmp/uap_prediction_data:validation --quiet
