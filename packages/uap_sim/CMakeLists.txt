@@ -42,6 +42,7 @@ add_library(uap_sim
   src/refined_planner.cpp
   src/run_log.cpp
   src/experiments.cpp
+  src/cases.cpp
 )
 add_library(uap_sim::uap_sim ALIAS uap_sim)
 target_compile_options(uap_sim PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

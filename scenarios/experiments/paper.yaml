@@ -1,8 +1,8 @@
 # The paper's planning experiments (Tables 2-7) as one plan: `uap experiments scenarios/experiments/paper.yaml --out DIR [--jobs N] [--shard i/n] [--quick]`.
 # Format: docs/uap_sim.md ("uap experiments"); methods: methods.yaml and docs/methods.md. The
 # paper's figures (SR, CR, AS) stand beside ours for the generated suite. Not here: the paper's
-# Trajectron++ rows of Table 2 (no Trajectron++ model in this product). Table 1 (prediction) is
-# `uap eval-prediction` (packages/uap_prediction/README.md).
+# Trajectron++ rows of Tables 1 and 2 (no Trajectron++ model in this product). Table 1 is
+# `uap eval-prediction`'s metrics of the shipped models; the case figures are `uap compare` runs.
 experiments:
   bootstrap_samples: 1000
   bootstrap_seed: 2024
@@ -103,3 +103,51 @@ experiments:
         - label: "SAU&LAU&EU"
           method: sau_lau_eu_avgr
           paper: [{sr: 0.911, cr: 0.081, as: 5.839}, {sr: 0.904, cr: 0.089, as: 5.819}, {sr: 0.883, cr: 0.109, as: 5.859}, {sr: 0.859, cr: 0.133, as: 5.974}]
+  # Table 1: the shipped models' prediction metrics (uap eval-prediction) on both suites
+  prediction:
+    name: table1
+    title: "Table 1: prediction metrics"
+    models: [../../packages/uap_prediction/models/sau, ../../packages/uap_prediction/models/deterministic,
+             ../../packages/uap_prediction/models/sau_spt, ../../packages/uap_prediction/models/sau_lau,
+             ../../packages/uap_prediction/models/sau_lau_spt, ../../packages/uap_prediction/models/sau_lau_wta,
+             ../../packages/uap_prediction/models/sau_eu, ../../packages/uap_prediction/models/sau_eu_noboot,
+             ../../packages/uap_prediction/models/sau_lau_eu, ../../packages/uap_prediction/models/sau_lau_eu_noboot]
+    suites:
+      - {suite: generated, stride: 20}
+      - {suite: real, stride: 10, max_samples_per_scenario: 200}
+    paper:
+      CV: {ade: 1.638, fde: 3.962}
+      sau: {ade: 0.805, fde: 2.129, nll: -0.621}
+      sau_lau: {wade: 0.834, wfde: 2.146, wnll: -0.364, min_ade: 0.745, min_fde: 1.715, min_nll: -0.439}
+      sau_eu_noboot: {ade: 0.705, fde: 1.944, wade: 0.806, wfde: 2.154, wnll: -0.611, min_ade: 0.469, min_fde: 1.168, min_nll: -1.374}
+      sau_eu: {ade: 0.665, fde: 1.805, wade: 0.789, wfde: 2.070, wnll: -0.044, min_ade: 0.431, min_fde: 0.984, min_nll: -1.594}
+  # The paper's case figures (Figs. 7-10): speed, risk (ground truth) and risk (prediction) over
+  # time and the driven paths. The named scenarios are the first of the test split of each kind:
+  # an intersection whose goal lies 90 degrees left of the start heading, one 90 degrees right, a
+  # T-junction turn with vehicles in the ego's lane ahead and behind at the start.
+  cases:
+    - name: left_turn
+      title: "Intersection, left turn"
+      suite: generated
+      scenario: ZAM_UAPIntersection-24_1_T-1
+      methods: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc, sau_lau_eu_avgr]
+    - name: right_turn
+      title: "Intersection, right turn"
+      suite: generated
+      scenario: ZAM_UAPIntersection-16_1_T-1
+      methods: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc, sau_lau_eu_avgr]
+    - name: t_junction_ahead_behind
+      title: "T-junction, vehicles ahead and behind"
+      suite: generated
+      scenario: ZAM_UAPTJunction-108_1_T-1
+      methods: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc, sau_lau_eu_avgr]
+    - name: only_comprehensive
+      title: "Only SAU&LAU&EU reaches the goal"
+      suite: generated
+      select: {succeeds: sau_lau_eu_avgr, fails: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc]}
+      methods: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc, sau_lau_eu_avgr]
+    - name: only_comprehensive_real
+      title: "Only SAU&LAU&EU reaches the goal (real scenarios)"
+      suite: real
+      select: {succeeds: sau_lau_eu_avgr, fails: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc]}
+      methods: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc, sau_lau_eu_avgr]

@@ -7,6 +7,10 @@
 #include "uap_sim/generator.hpp"
 #include "uap_sim/methods.hpp"
 #include "uap_sim/perception.hpp"
+#include "uap_sim/cases.hpp"
+#include "uap_prediction/constant_velocity.hpp"
+#include "uap_prediction/metrics.hpp"
+#include "uap_prediction/network_predictor.hpp"
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -198,6 +202,60 @@ ExperimentPlan load_experiment_plan(const fs::path& file) {
     }
     plan.tables.push_back(t);
   }
+  std::set<std::string> suite_names;
+  for (const auto& s : plan.suites) suite_names.insert(s.name);
+  if (const YAML::Node p = top["prediction"]) {
+    PredictionTableSpec t;
+    if (!p.IsMap()) bad(file, "prediction", "must be a map {models, suites, paper}");
+    t.name = p["name"].as<std::string>(t.name);
+    t.title = p["title"].as<std::string>(t.title);
+    for (const auto& m : strings(p["models"], file, "prediction.models")) {
+      t.models.push_back(relative_to(file, m));
+      if (!fs::exists(t.models.back() / "model.yaml")) bad(file, "prediction.models", t.models.back().string() + ": no model.yaml");
+    }
+    if (!p["suites"] || !p["suites"].IsSequence()) bad(file, "prediction.suites", "must be a list of {suite, stride, max_samples_per_scenario}");
+    for (const auto& n : p["suites"]) {
+      PredictionSuiteSpec q;
+      q.suite = n["suite"].as<std::string>("");
+      q.stride_steps = n["stride"].as<int>(q.stride_steps);
+      q.max_samples_per_scenario = n["max_samples_per_scenario"].as<int>(0);
+      if (!suite_names.count(q.suite)) bad(file, "prediction.suites", "unknown suite '" + q.suite + "'");
+      if (q.stride_steps < 1 || q.max_samples_per_scenario < 0) bad(file, "prediction.suites." + q.suite, "needs stride >= 1 and max_samples_per_scenario >= 0");
+      t.suites.push_back(q);
+    }
+    if (const YAML::Node pp = p["paper"]) {
+      for (const auto& kv : pp) {
+        std::vector<std::pair<std::string, double>> vals;
+        for (const auto& mv : kv.second) vals.emplace_back(mv.first.as<std::string>(), mv.second.as<double>());
+        t.paper.emplace_back(kv.first.as<std::string>(), vals);
+      }
+    }
+    plan.prediction = t;
+  }
+  if (const YAML::Node cs = top["cases"]) {
+    if (!cs.IsSequence()) bad(file, "cases", "must be a list");
+    for (const auto& n : cs) {
+      ExperimentCase c;
+      c.name = n["name"].as<std::string>("");
+      const std::string where = "cases." + c.name;
+      if (c.name.empty()) bad(file, "cases", "every case needs a name");
+      c.title = n["title"].as<std::string>(c.name);
+      c.suite = n["suite"].as<std::string>("");
+      if (!suite_names.count(c.suite)) bad(file, where + ".suite", "unknown suite '" + c.suite + "'");
+      c.scenario = n["scenario"].as<std::string>("");
+      if (const YAML::Node sel = n["select"]) {
+        c.succeeds = sel["succeeds"].as<std::string>("");
+        c.fails = strings(sel["fails"], file, where + ".select.fails");
+      }
+      if (c.scenario.empty() == c.succeeds.empty()) bad(file, where, "needs exactly one of 'scenario' and 'select: {succeeds, fails}'");
+      c.methods = strings(n["methods"], file, where + ".methods");
+      c.planner = n["planner"].as<std::string>(c.planner);
+      for (const auto& m : c.methods) (void)methods.spec(m);
+      if (!c.succeeds.empty()) (void)methods.spec(c.succeeds);
+      for (const auto& m : c.fails) (void)methods.spec(m);
+      plan.cases.push_back(c);
+    }
+  }
   return plan;
 }
 
@@ -369,6 +427,194 @@ void write_table(const ExperimentPlan& plan, const ExperimentTable& t, const Exp
   report.tables.push_back(dir / (t.name + ".csv"));
 }
 
+namespace pr = uap::prediction;
+
+nlohmann::json metrics_json(const std::string& name, int members, int modes, const pr::PredictionMetrics& m) {
+  return {{"name", name}, {"members", members}, {"modes", modes}, {"samples", m.samples}, {"ade", m.ade}, {"fde", m.fde},
+          {"nll", m.nll}, {"wade", m.wade}, {"wfde", m.wfde}, {"wnll", m.wnll}, {"min_ade", m.min_ade},
+          {"min_fde", m.min_fde}, {"min_nll", m.min_nll}, {"inside_1sigma", m.inside_1sigma},
+          {"inside_2sigma", m.inside_2sigma}, {"mode_entropy", m.mode_entropy}};
+}
+
+const std::vector<std::string> kTable1Metrics{"ade", "fde", "nll", "wade", "wfde", "wnll", "min_ade", "min_fde", "min_nll"};
+
+// Table 1: CV and every model on each suite (uap eval-prediction's metrics); each suite's rows are
+// kept in prediction/<suite>.json and reused.
+void write_prediction_table(const ExperimentPlan& plan, const PredictionTableSpec& t, const ExperimentOptions& o,
+                            const std::map<std::string, std::vector<fs::path>>& scenarios,
+                            const std::map<std::string, bool>& present, std::ostream& log, ExperimentReport& report) {
+  const fs::path cache_dir = o.out / (o.quick ? "prediction-quick" : "prediction");
+  std::ostringstream md, csv;
+  md << "# " << t.title << "\n\n";
+  md << "Prediction metrics over a 3 s horizon (uap eval-prediction): ADE / FDE of the mixture mean (ensembles: the "
+        "averaged trajectory), NLL of the mixture; w* = weighted over members x modes, min* = best of them; in 1σ / 2σ = "
+        "ground truth inside the ellipses (Gaussian: 0.393 / 0.865); H(w) = mode-weight entropy. The paper's rows are "
+        "its own dataset's (beside the first suite).";
+  if (o.quick) md << " **Quick run**: the figures are not the experiment's.";
+  md << "\n\n";
+  csv << "table,suite,row,members,modes,samples";
+  for (const auto& k : kTable1Metrics) csv << ',' << k;
+  csv << ",inside_1sigma,inside_2sigma,mode_entropy\n";
+  for (std::size_t si = 0; si < t.suites.size(); ++si) {
+    const PredictionSuiteSpec& q = t.suites[si];
+    md << "## suite " << q.suite << " (every " << q.stride_steps << " steps";
+    if (q.max_samples_per_scenario > 0) md << ", at most " << q.max_samples_per_scenario << " samples per scenario";
+    md << ")\n\n";
+    const auto here = present.find(q.suite);
+    if (here == present.end() || !here->second) {
+      md << "(suite not present on this machine)\n\n";
+      continue;
+    }
+    const fs::path cache = cache_dir / (q.suite + ".json");
+    nlohmann::json rows = nlohmann::json::array();
+    if (fs::exists(cache)) {
+      std::ifstream in(cache);
+      try {
+        rows = nlohmann::json::parse(in)["rows"];
+      } catch (const std::exception& e) {
+        throw std::runtime_error(cache.string() + ": " + e.what() + " (delete it to recompute)");
+      }
+    } else {
+      const std::vector<fs::path>& files = scenarios.at(q.suite);
+      log << "experiments: Table 1 on suite " << q.suite << " (" << files.size() << " scenarios, " << t.models.size()
+          << " models)\n";
+      pr::PredictionEvalConfig cfg;
+      cfg.stride_steps = q.stride_steps;
+      cfg.max_samples_per_scenario = q.max_samples_per_scenario;
+      rows.push_back(metrics_json("CV", 1, 1,
+                                  pr::evaluate_predictions(
+                                      files, [](const scenario::Scenario&) { return std::make_unique<pr::ConstantVelocityPredictor>(); },
+                                      cfg)));
+      for (const fs::path& dir : t.models) {
+        const auto model = pr::Ensemble::load(dir);
+        const pr::PredictionMetrics m = pr::evaluate_predictions(
+            files,
+            [model](const scenario::Scenario& sc) {
+              return std::make_unique<pr::NetworkPredictor>(model, pr::MapSegments::from_scenario(sc));
+            },
+            cfg);
+        rows.push_back(metrics_json(model->config().name, model->members(), model->config().network.modes, m));
+        log << "experiments: Table 1 · " << q.suite << " · " << model->config().name << " done\n";
+      }
+      fs::create_directories(cache_dir);
+      write_file_atomically(cache, nlohmann::json{{"suite", q.suite}, {"files", files.size()}, {"rows", rows}}.dump(2) + "\n");
+    }
+    md << "| model | M | K | n | ADE | FDE | NLL | wADE | wFDE | wNLL | minADE | minFDE | minNLL | in 1σ | in 2σ | H(w) |\n";
+    md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& r : rows) {
+      md << "| " << r["name"].get<std::string>() << " | " << r["members"].get<int>() << " | " << r["modes"].get<int>() << " | "
+         << r["samples"].get<std::size_t>();
+      csv << t.name << ',' << q.suite << ',' << r["name"].get<std::string>() << ',' << r["members"].get<int>() << ','
+          << r["modes"].get<int>() << ',' << r["samples"].get<std::size_t>();
+      const bool none = r["samples"].get<std::size_t>() == 0;  // e.g. no scenario with dt = 0.1 s and a full future
+      for (const auto& k : kTable1Metrics) {
+        md << " | " << (none ? "–" : fmt(r[k].get<double>(), "%.3f"));
+        csv << ',' << (none ? "" : fmt(r[k].get<double>(), "%.4f"));
+      }
+      for (const char* k : {"inside_1sigma", "inside_2sigma", "mode_entropy"}) {
+        md << " | " << (none ? "–" : fmt(r[k].get<double>(), "%.3f"));
+        csv << ',' << (none ? "" : fmt(r[k].get<double>(), "%.4f"));
+      }
+      md << " |\n";
+      csv << '\n';
+    }
+    if (si == 0) {
+      for (const auto& [name, vals] : t.paper) {
+        md << "| paper: " << name << " | | | ";
+        for (const auto& k : kTable1Metrics) {
+          std::string v = "–";
+          for (const auto& [key, x] : vals) {
+            if (key == k) v = fmt(x, "%.3f");
+          }
+          md << " | " << v;
+        }
+        md << " | | | |\n";
+      }
+    }
+    md << "\n";
+  }
+  const fs::path dir = o.out / (o.quick ? "tables-quick" : "tables");
+  fs::create_directories(dir);
+  write_file_atomically(dir / (t.name + ".md"), md.str());
+  write_file_atomically(dir / (t.name + ".csv"), csv.str());
+  report.tables.push_back(dir / (t.name + ".md"));
+  report.tables.push_back(dir / (t.name + ".csv"));
+  (void)plan;
+}
+
+// One case figure: find its scenario (named, or selected from finished cells) and run uap compare's case.
+void run_plan_case(const ExperimentPlan& plan, const ExperimentCase& c, const ExperimentOptions& o,
+                   const std::map<std::string, std::vector<fs::path>>& scenarios, const std::map<std::string, bool>& present,
+                   std::ostream& log, ExperimentReport& report) {
+  const fs::path dir = o.out / (o.quick ? "cases-quick" : "cases") / c.name;
+  if (fs::exists(dir / "case.json")) {
+    report.cases.push_back(dir);
+    return;
+  }
+  const auto here = present.find(c.suite);
+  if (here == present.end() || !here->second) return;
+  const std::vector<fs::path>& files = scenarios.at(c.suite);
+  fs::path chosen;
+  std::string why;
+  if (!c.scenario.empty()) {
+    for (const auto& f : files) {
+      if (f.stem() == c.scenario) chosen = f;
+    }
+    if (chosen.empty() && o.quick && !files.empty()) {
+      chosen = files.front();
+      why = "quick run: a stand-in for " + c.scenario;
+    }
+    if (chosen.empty()) {
+      throw std::runtime_error(plan.file.string() + ": cases." + c.name + ": scenario " + c.scenario + " is not in suite " + c.suite);
+    }
+    if (why.empty()) why = "named in the plan";
+  } else {
+    std::map<std::string, std::map<std::string, std::string>> outcome;  // method -> scenario id -> outcome
+    std::vector<std::string> needed = c.fails;
+    needed.push_back(c.succeeds);
+    for (const auto& m : needed) {
+      const fs::path results = ExperimentCell{c.suite, m, "sampling", "ideal"}.dir(o.out, o.quick) / "results.csv";
+      if (!fs::exists(results)) {
+        log << "experiments: case " << c.name << " waits for the cell " << c.suite << " · " << m << " · sampling · ideal\n";
+        return;
+      }
+      for (const auto& r : read_results_csv(results)) outcome[m][r.scenario] = r.outcome;
+    }
+    for (const auto& f : files) {
+      const std::string id = f.stem().string();
+      if (outcome[c.succeeds][id] != "success") continue;
+      bool all_fail = true;
+      for (const auto& m : c.fails) all_fail = all_fail && outcome[m][id] != "success";
+      if (all_fail) {
+        chosen = f;
+        break;
+      }
+    }
+    if (chosen.empty()) {
+      fs::create_directories(dir);
+      std::string list;
+      for (const auto& m : c.fails) list += (list.empty() ? "" : ", ") + m;
+      const std::string text = "### " + c.title + "\n\nNo scenario of suite " + c.suite + " where " + c.succeeds +
+                               " reaches the goal and none of " + list + " does (sampling planner, ideal perception).\n";
+      write_file_atomically(dir / "case.md", text);
+      write_file_atomically(dir / "case.json", nlohmann::json{{"scenario", nullptr}, {"title", c.title}, {"reason", text}}.dump(2) + "\n");
+      log << "experiments: case " << c.name << ": no scenario qualifies\n";
+      report.cases.push_back(dir);
+      return;
+    }
+    why = "the first where " + c.succeeds + " alone succeeds";
+  }
+  log << "experiments: case " << c.name << ": " << chosen.filename().string() << " (" << why << ")\n";
+  CaseRequest q;
+  q.scenario = chosen;
+  q.methods_file = plan.methods_file;
+  q.out = dir;
+  q.title = c.title + " — " + chosen.stem().string() + (o.quick ? " (quick run)" : "");
+  for (const auto& m : c.methods) q.runs.push_back({m, m, c.planner});
+  (void)run_case(q);
+  report.cases.push_back(dir);
+}
+
 }  // namespace
 
 ExperimentReport run_experiments(const ExperimentPlan& plan, const ExperimentOptions& o, std::ostream& log) {
@@ -383,6 +629,12 @@ ExperimentReport run_experiments(const ExperimentPlan& plan, const ExperimentOpt
   for (const auto& t : plan.tables) {
     if (o.quick && !t.in_quick) continue;
     for (const auto& s : t.suites) used.insert(s);
+  }
+  if (o.shard_index == 1) {
+    if (plan.prediction) {
+      for (const auto& q : plan.prediction->suites) used.insert(q.suite);
+    }
+    for (const auto& c : plan.cases) used.insert(c.suite);
   }
   for (const auto& s : plan.suites) {
     if (!used.count(s.name)) continue;
@@ -430,6 +682,10 @@ ExperimentReport run_experiments(const ExperimentPlan& plan, const ExperimentOpt
     ++report.cells_run;
   }
   for (const auto& t : active.tables) write_table(active, t, o, present, report);
+  if (o.shard_index == 1) {
+    if (plan.prediction) write_prediction_table(plan, *plan.prediction, o, scenarios, present, log, report);
+    for (const auto& c : plan.cases) run_plan_case(plan, c, o, scenarios, present, log, report);
+  }
   return report;
 }
 

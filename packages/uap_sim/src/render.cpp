@@ -285,4 +285,229 @@ std::vector<std::filesystem::path> render_run(const scenario::Scenario& sc, cons
   return files;
 }
 
+namespace {
+
+struct Rgb {
+  double r, g, b;
+};
+
+// Distinguishable on white, in the order runs are given.
+const std::vector<Rgb> kPalette{{0.12, 0.47, 0.71}, {0.89, 0.10, 0.11}, {0.20, 0.63, 0.17}, {1.00, 0.50, 0.00},
+                                {0.42, 0.24, 0.60}, {0.65, 0.34, 0.16}, {0.97, 0.51, 0.75}, {0.40, 0.40, 0.40}};
+
+Rgb colour(std::size_t i) { return kPalette[i % kPalette.size()]; }
+
+struct Series {
+  std::vector<double> t, y;  ///< y < 0: not computed at that step
+};
+
+void draw_multi_panel(const Ctx& cr, double x0, double y0, double w, double h, const std::string& title,
+                      const std::vector<Series>& series, double t_max) {
+  cr->set_source_rgb(0, 0, 0);
+  cr->set_line_width(1.0);
+  cr->rectangle(x0, y0, w, h);
+  cr->stroke();
+  text(cr, x0, y0 - 6, title, 13);
+  double ymax = 0.0;
+  bool any = false;
+  for (const Series& s : series) {
+    for (const double v : s.y) {
+      if (v >= 0) {
+        any = true;
+        ymax = std::max(ymax, v);
+      }
+    }
+  }
+  if (!any) {
+    cr->set_source_rgb(0.5, 0.5, 0.5);
+    text(cr, x0 + 0.5 * w - 60, y0 + 0.5 * h, "not computed", 14);
+    return;
+  }
+  ymax = ymax > 0 ? ymax * 1.1 : 1.0;
+  cr->set_source_rgb(0.3, 0.3, 0.3);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", ymax);
+  text(cr, x0 - 45, y0 + 10, buf, 11);
+  text(cr, x0 - 15, y0 + h, "0", 11);
+  std::snprintf(buf, sizeof buf, "%.1f s", t_max);
+  text(cr, x0 + w - 30, y0 + h + 14, buf, 11);
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const Rgb c = colour(k);
+    cr->set_source_rgb(c.r, c.g, c.b);
+    cr->set_line_width(1.6);
+    bool first = true;
+    for (std::size_t i = 0; i < series[k].t.size(); ++i) {
+      if (series[k].y[i] < 0) {
+        first = true;
+        continue;
+      }
+      const double px = x0 + w * series[k].t[i] / std::max(t_max, 1e-9);
+      const double py = y0 + h - h * series[k].y[i] / ymax;
+      if (first) cr->move_to(px, py);
+      else cr->line_to(px, py);
+      first = false;
+    }
+    cr->stroke();
+  }
+}
+
+std::string legend_entry(const ComparedRun& r, double dt) {
+  std::string s = r.label + ": " + std::string(to_string(r.result.outcome));
+  char buf[64];
+  std::snprintf(buf, sizeof buf, " at %.1f s, mean speed %.2f m/s", r.result.outcome_step * dt, r.result.mean_speed_mps);
+  return s + buf;
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> render_comparison(const scenario::Scenario& sc, const std::vector<ComparedRun>& runs,
+                                                     const std::filesystem::path& timeseries_png,
+                                                     const std::filesystem::path& scene_png, const std::string& title) {
+  if (runs.empty()) throw std::runtime_error("render_comparison: no run to draw");
+  for (const auto& f : {timeseries_png, scene_png}) {
+    if (f.has_parent_path()) std::filesystem::create_directories(f.parent_path());
+  }
+  std::vector<Series> speed(runs.size()), gt(runs.size()), pred(runs.size());
+  double t_max = 0.1;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    for (const auto& s : runs[k].result.steps) {
+      const double t = s.step * sc.dt;
+      t_max = std::max(t_max, t);
+      for (Series* x : {&speed[k], &gt[k], &pred[k]}) x->t.push_back(t);
+      speed[k].y.push_back(s.ego.v);
+      gt[k].y.push_back(s.risk_ground_truth);
+      pred[k].y.push_back(s.risk_prediction);
+    }
+  }
+  const int W = 1000;
+  const int legend_h = 22 * static_cast<int>(runs.size()) + 10;
+  const int H = 700 + legend_h;
+  {
+    auto surface = Cairo::ImageSurface::create(Cairo::Surface::Format::ARGB32, W, H);
+    auto cr = Cairo::Context::create(surface);
+    cr->set_source_rgb(1, 1, 1);
+    cr->paint();
+    cr->set_source_rgb(0, 0, 0);
+    text(cr, 20, 24, title, 14);
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const Rgb c = colour(k);
+      const double y = 44 + 22.0 * static_cast<double>(k);
+      cr->set_source_rgb(c.r, c.g, c.b);
+      cr->rectangle(24, y - 10, 24, 6);
+      cr->fill();
+      cr->set_source_rgb(0, 0, 0);
+      text(cr, 56, y, legend_entry(runs[k], sc.dt), 12);
+    }
+    const double top = 30.0 + legend_h;
+    draw_multi_panel(cr, 70, top + 20, W - 100, 180, "speed [m/s]", speed, t_max);
+    draw_multi_panel(cr, 70, top + 250, W - 100, 180, "risk (ground truth)", gt, t_max);
+    draw_multi_panel(cr, 70, top + 480, W - 100, 180, "risk (prediction)", pred, t_max);
+    save_png(surface, timeseries_png);
+  }
+  // The scene: fit every driven path (and the ego start) with a margin.
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (const auto& r : runs) {
+    for (const auto& s : r.result.driven.states) {
+      xmin = std::min(xmin, s.x), xmax = std::max(xmax, s.x);
+      ymin = std::min(ymin, s.y), ymax = std::max(ymax, s.y);
+    }
+  }
+  if (xmin > xmax) throw std::runtime_error("render_comparison: the runs drove no state");
+  const double margin = 25.0;
+  xmin -= margin, xmax += margin, ymin -= margin, ymax += margin;
+  const int SW = 1000, SH = 800;
+  const double scale = std::min(SW / (xmax - xmin), (SH - 40.0 - legend_h) / (ymax - ymin));
+  View v{0.5 * (xmin + xmax), 0.5 * (ymin + ymax), scale, SW, SH - legend_h};
+  auto surface = Cairo::ImageSurface::create(Cairo::Surface::Format::ARGB32, SW, SH);
+  auto cr = Cairo::Context::create(surface);
+  cr->set_source_rgb(1, 1, 1);
+  cr->paint();
+  cr->save();
+  cr->translate(0, legend_h);
+  for (const auto& [id, l] : sc.lanelets) {
+    poly(cr, v, core::lanelet_polygon(l.left_bound, l.right_bound));
+    cr->set_source_rgb(0.88, 0.88, 0.88);
+    cr->fill_preserve();
+    cr->set_source_rgb(0.65, 0.65, 0.65);
+    cr->set_line_width(0.8);
+    cr->stroke();
+  }
+  for (const auto& pp : sc.planning_problems) {
+    for (const auto& g : pp.goals) {
+      if (!g.position) continue;
+      for (const auto& sh : g.position->shapes) poly(cr, v, scenario::shape_polygon(sh, core::Vec2::Zero(), 0.0));
+      cr->set_source_rgba(0.15, 0.7, 0.25, 0.35);
+      cr->fill();
+    }
+  }
+  // Obstacles: their recorded paths (grey) and where they start (outlined).
+  for (const auto& ob : sc.obstacles) {
+    if (!ob.initial_state) continue;
+    if (ob.role == scenario::ObstacleRole::static_obstacle) {
+      poly(cr, v, scenario::shape_polygon(ob.shape, ob.initial_state->position, ob.initial_state->orientation));
+      cr->set_source_rgb(0.35, 0.35, 0.35);
+      cr->fill();
+      continue;
+    }
+    bool first = true;
+    for (int k = 0; k <= ob.last_step(); ++k) {
+      const auto st = ob.state_at(k);
+      if (!st) continue;
+      if (first) cr->move_to(v.px(st->position.x()), v.py(st->position.y()));
+      else cr->line_to(v.px(st->position.x()), v.py(st->position.y()));
+      first = false;
+    }
+    cr->set_source_rgba(0.3, 0.3, 0.3, 0.5);
+    cr->set_line_width(1.0);
+    cr->stroke();
+    poly(cr, v, scenario::shape_polygon(ob.shape, ob.initial_state->position, ob.initial_state->orientation));
+    cr->set_source_rgba(0.16, 0.38, 0.75, 0.6);
+    cr->fill();
+  }
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Rgb c = colour(k);
+    const auto& states = runs[k].result.driven.states;
+    cr->set_source_rgb(c.r, c.g, c.b);
+    cr->set_line_width(2.2);
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      if (i == 0) cr->move_to(v.px(states[i].x), v.py(states[i].y));
+      else cr->line_to(v.px(states[i].x), v.py(states[i].y));
+    }
+    cr->stroke();
+    const auto& end = states.back();
+    const double ex = v.px(end.x), ey = v.py(end.y);
+    if (runs[k].result.outcome == Outcome::collision) {
+      cr->set_line_width(3.0);
+      cr->move_to(ex - 7, ey - 7);
+      cr->line_to(ex + 7, ey + 7);
+      cr->move_to(ex - 7, ey + 7);
+      cr->line_to(ex + 7, ey - 7);
+      cr->stroke();
+    } else {
+      cr->arc(ex, ey, 5.0, 0, 2 * std::numbers::pi);
+      cr->fill();
+    }
+  }
+  const auto& start = runs.front().result.driven.states.front();
+  const core::VehicleParameters veh;
+  poly(cr, v, core::footprint(start, veh.length_m, veh.width_m).polygon());
+  cr->set_source_rgb(0.1, 0.1, 0.1);
+  cr->fill();
+  cr->restore();
+  cr->set_source_rgb(0, 0, 0);
+  text(cr, 10, 22, title, 14);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Rgb c = colour(k);
+    const double y = 44 + 22.0 * static_cast<double>(k);
+    cr->set_source_rgb(c.r, c.g, c.b);
+    cr->rectangle(14, y - 10, 24, 6);
+    cr->fill();
+    cr->set_source_rgb(0, 0, 0);
+    text(cr, 46, y, legend_entry(runs[k], sc.dt) + "  (path: dot = end, cross = collision)", 12);
+  }
+  text(cr, 10, SH - 12.0, "black: ego start · blue: obstacles at the start, grey: their recorded paths · green: goal", 12);
+  save_png(surface, scene_png);
+  return {timeseries_png, scene_png};
+}
+
 }  // namespace uap::sim

@@ -76,6 +76,15 @@ TEST(Experiments, RefusesBadPlansNamingTheEntry) {
   refused("    - {name: t, suites: gen, rows: [{method: cv, paper: {sr: .nan}}]}\n", "paper.sr");
   refused("    - {name: t, suites: gen, perceptions: [ideal, occlusion], rows: [{method: cv, paper: [{sr: 1}]}]}\n",
           "one {sr, cr, as} per perception preset");
+  // cases and Table 1 (after the tables: the section follows the tables list)
+  const std::string t = "    - {name: t, suites: gen, rows: [{method: cv}]}\n";
+  refused(t + "  cases:\n    - {name: c, suite: nowhere, scenario: X, methods: [cv]}\n", "cases.c.suite: unknown suite 'nowhere'");
+  refused(t + "  cases:\n    - {name: c, suite: gen, methods: [cv]}\n", "cases.c: needs exactly one of 'scenario' and 'select");
+  refused(t + "  cases:\n    - {name: c, suite: gen, scenario: X, select: {succeeds: cv, fails: [cv]}, methods: [cv]}\n",
+          "cases.c: needs exactly one");
+  refused(t + "  cases:\n    - {name: c, suite: gen, scenario: X, methods: [no_such_method]}\n", "no_such_method");
+  refused(t + "  prediction: {models: [nowhere], suites: [{suite: gen}]}\n", "prediction.models");
+  refused(t + "  prediction: {models: [], suites: [{suite: nowhere}]}\n", "prediction.suites: unknown suite 'nowhere'");
   fs::remove_all(dir);
 }
 
@@ -132,9 +141,9 @@ TEST(Experiments, QuickRunWritesEveryTableThenResumesAndShardsToTheSameTables) {
     for (std::string line; std::getline(in, line);) {
       int bars = 0;
       std::string kept;
-      for (char c : line) {
-        if (c == '|') ++bars;
-        if (bars != 7 || c == '|') kept += c;
+      for (char ch : line) {
+        if (ch == '|') ++bars;
+        if (bars != 7 || ch == '|') kept += ch;
       }
       out += kept + "\n";
     }

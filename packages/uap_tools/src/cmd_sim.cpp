@@ -2,6 +2,7 @@
 #include "commands.hpp"
 
 #include "uap_scenario/io.hpp"
+#include "uap_sim/cases.hpp"
 #include "uap_sim/evaluation.hpp"
 #include "uap_sim/experiments.hpp"
 #include "uap_sim/generator.hpp"
@@ -143,6 +144,48 @@ int run_run(const RunArgs& a) {
   return kOk;
 }
 
+// ------------------------------------------------------------------ compare
+struct CompareArgs {
+  std::string file;
+  std::string methods;
+  std::string planners;
+  std::string perception = "ideal";
+  std::string out;
+  std::string methods_file;
+  bool json = false;
+};
+
+int run_compare(const CompareArgs& a) {
+  try {
+    sim::CaseRequest q;
+    q.scenario = a.file;
+    q.perception = a.perception;
+    q.methods_file = a.methods_file;
+    const std::vector<std::string> methods = split_list(a.methods);
+    std::vector<std::string> planners = split_list(a.planners);
+    if (methods.empty()) throw std::invalid_argument("--method: give at least one method");
+    if (planners.empty()) planners.push_back("");
+    for (const std::string& m : methods) {
+      for (const std::string& p : planners) q.runs.push_back({planners.size() > 1 ? m + " / " + p : m, m, p});
+    }
+    q.out = a.out.empty() ? fs::path("out/compare") / fs::path(a.file).stem() : fs::path(a.out);
+    const sim::CaseReport rep = sim::run_case(q);
+    if (a.json) {
+      std::ifstream in(q.out / "case.json");
+      std::cout << in.rdbuf();
+    } else {
+      const std::string title = fs::path(a.file).stem().string() + " · " + a.perception;
+      std::cout << sim::case_markdown(rep, title) << "\nwrote";
+      for (const auto& f : rep.files) std::cout << " " << f.string();
+      std::cout << "\n";
+    }
+    return kOk;
+  } catch (const std::exception& e) {
+    std::cerr << "uap compare: " << e.what() << "\n";
+    return kBadInput;
+  }
+}
+
 // ------------------------------------------------------------------ evaluate / merge
 struct EvaluateArgs {
   std::string scenarios;
@@ -246,9 +289,17 @@ int run_experiments(const ExperimentsArgs& a) {
       std::ifstream in(t);
       std::cout << in.rdbuf() << "\n";
     }
+    for (const auto& c : rep.cases) {
+      std::ifstream in(c / "case.md");
+      std::cout << in.rdbuf() << "\n";
+    }
     std::cout << "cells: " << rep.cells_total << " in the plan, " << rep.cells_run << " run now, " << rep.cells_reused
               << " finished before, " << rep.cells_missing << " left to other shards or absent suites\n"
               << "tables in " << (fs::path(a.out) / (a.quick ? "tables-quick" : "tables")).string() << "/\n";
+    if (!rep.cases.empty()) {
+      std::cout << "case figures (timeseries.png, scene.png) in " << (fs::path(a.out) / (a.quick ? "cases-quick" : "cases")).string()
+                << "/<case>/\n";
+    }
     return kOk;
   } catch (const std::exception& e) {
     std::cerr << "uap experiments: " << e.what() << "\n";
@@ -280,6 +331,18 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   run->add_option("--methods", r->methods_file, "methods file (default scenarios/experiments/methods.yaml)");
   run->add_flag("--json", r->json, "print the per-step log as JSON lines, then the outcome");
   out.push_back({run, [r] { return run_run(*r); }});
+
+  auto c = std::make_shared<CompareArgs>();
+  auto* cmp = app.add_subcommand("compare",
+                                 "run several methods on one scenario: outcome table, speed / risk plots and the driven paths (case figures)");
+  cmp->add_option("FILE", c->file, "CommonRoad scenario")->required();
+  cmp->add_option("--method", c->methods, "method names, comma separated")->required();
+  cmp->add_option("--planner", c->planners, "planner type(s), comma separated (sampling,refined: each method with each)");
+  cmp->add_option("--perception", c->perception, "perception preset (default ideal)");
+  cmp->add_option("--out", c->out, "folder for timeseries.png, scene.png, case.json, case.md (default out/compare/<scenario>)");
+  cmp->add_option("--methods", c->methods_file, "methods file (default scenarios/experiments/methods.yaml)");
+  cmp->add_flag("--json", c->json, "print case.json instead of the table");
+  out.push_back({cmp, [c] { return run_compare(*c); }});
 
   auto e = std::make_shared<EvaluateArgs>();
   auto* ev = app.add_subcommand("evaluate", "evaluate scenarios x methods; results.csv, summary.json, summary.md");

@@ -65,6 +65,30 @@ TEST(ExperimentsCli, QuickPaperPlanWritesEveryTableWithItsRowsAndColumns) {
   }
   // the paper's own figures stand beside ours: Table 6's comprehensive row
   EXPECT_NE(read(out / "tables-quick/table6.csv").find(",0.914,0.078,5.816"), std::string::npos);
+  // Table 1: CV and every model of the plan on the generated suite, the paper's rows beside
+  ASSERT_TRUE(plan.prediction.has_value());
+  const std::string t1 = read(out / "tables-quick/table1.csv");
+  const std::string t1md = read(out / "tables-quick/table1.md");
+  EXPECT_EQ(t1.substr(0, t1.find('\n')),
+            "table,suite,row,members,modes,samples,ade,fde,nll,wade,wfde,wnll,min_ade,min_fde,min_nll,inside_1sigma,"
+            "inside_2sigma,mode_entropy");
+  EXPECT_NE(t1.find("table1,generated,CV,1,1,"), std::string::npos) << t1;
+  for (const auto& m : plan.prediction->models) {
+    EXPECT_NE(t1.find("table1,generated," + m.filename().string() + ","), std::string::npos) << m << " not in Table 1";
+  }
+  EXPECT_NE(t1md.find("| paper: sau_eu | | | "), std::string::npos) << t1md;
+  // the case figures: named cases drawn, selected ones drawn or saying why not
+  ASSERT_FALSE(plan.cases.empty());
+  for (const auto& c : plan.cases) {
+    const fs::path dir = out / "cases-quick" / c.name;
+    ASSERT_TRUE(fs::exists(dir / "case.json")) << dir;
+    const std::string md = read(dir / "case.md");
+    if (!c.scenario.empty() || md.find("No scenario") == std::string::npos) {
+      EXPECT_TRUE(fs::exists(dir / "timeseries.png")) << dir;
+      EXPECT_TRUE(fs::exists(dir / "scene.png")) << dir;
+      for (const auto& m : c.methods) EXPECT_NE(md.find("| " + m + " | "), std::string::npos) << m << " not in " << dir;
+    }
+  }
   fs::remove_all(out);
 }
 

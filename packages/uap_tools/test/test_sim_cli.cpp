@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -164,6 +165,30 @@ TEST_F(SimCli, RunWritesLogFramesAndPlots) {
   const CliRun js = run("run " + f + " --method witness --json", false);
   ASSERT_EQ(js.status, 0);
   EXPECT_NE(js.out.find("\"outcome\":\"success\""), std::string::npos);
+}
+
+TEST_F(SimCli, CompareRunsEveryMethodWithEveryPlannerAndDrawsTheCase) {
+  const auto f = scenario_files().front();
+  const fs::path out = *dir_ / "compare";
+  const CliRun r = run("compare " + f + " --method cv,non_uap --planner sampling,refined --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* label : {"| cv / sampling | ", "| cv / refined | ", "| non_uap / sampling | ", "| non_uap / refined | "}) {
+    EXPECT_NE(r.out.find(label), std::string::npos) << label << " not in\n" << r.out;
+  }
+  for (const char* file : {"timeseries.png", "scene.png", "case.md", "case.json"}) EXPECT_TRUE(fs::exists(out / file)) << file;
+  const auto j = nlohmann::json::parse(slurp(out / "case.json"));
+  ASSERT_EQ(j["runs"].size(), 4U);
+  const std::set<std::string> outcomes{"success", "late", "collision", "off_road", "timeout"};
+  for (const auto& run_j : j["runs"]) EXPECT_TRUE(outcomes.count(run_j["outcome"].get<std::string>())) << run_j.dump();
+  EXPECT_EQ(j["runs"][0]["method"], "cv");
+  EXPECT_EQ(j["runs"][2]["planner"], "sampling");
+  EXPECT_EQ(j["runs"][3]["planner"], "refined");
+  // An unknown method: exit 2 naming it, and nothing written.
+  const fs::path none = *dir_ / "compare_bad";
+  const CliRun bad = run("compare " + f + " --method cv,nosuchmethod --out " + none.string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.out.find("nosuchmethod"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(none));
 }
 
 TEST_F(SimCli, BadInputExitsTwo) {

@@ -51,11 +51,44 @@ struct ExperimentTable {
   bool in_quick = true;  ///< part of --quick
 };
 
+/// Table 1: prediction metrics (uap eval-prediction) of CV and each model on some suites.
+struct PredictionSuiteSpec {
+  std::string suite;
+  int stride_steps = 20;
+  int max_samples_per_scenario = 0;  ///< 0 = no cap
+};
+
+struct PredictionTableSpec {
+  std::string name = "table1";
+  std::string title = "Table 1: prediction";
+  std::vector<std::filesystem::path> models;  ///< model folders (relative to the plan file)
+  std::vector<PredictionSuiteSpec> suites;
+  /// The paper's figures by row name ("CV" or a model's name) and metric (ade, fde, nll, wade,
+  /// wfde, wnll, min_ade, min_fde, min_nll), shown beside the first suite.
+  std::vector<std::pair<std::string, std::vector<std::pair<std::string, double>>>> paper;
+};
+
+/// A case figure: several methods on one scenario (uap compare), the paper's Figs. 7-10.
+struct ExperimentCase {
+  std::string name;   ///< output folder cases/<name>
+  std::string title;
+  std::string suite;
+  std::string scenario;  ///< benchmark id in the suite; under --quick: the suite's first scenario
+  /// Instead of `scenario`: the first scenario of the suite (by name) where the cell of
+  /// `succeeds` (sampling planner, ideal perception) reached the goal and every cell of `fails` did not.
+  std::string succeeds;
+  std::vector<std::string> fails;
+  std::vector<std::string> methods;
+  std::string planner = "sampling";
+};
+
 struct ExperimentPlan {
   std::filesystem::path file;          ///< the YAML it came from
   std::filesystem::path methods_file;  ///< "" = MethodRegistry::default_file()
   std::vector<ExperimentSuite> suites;
   std::vector<ExperimentTable> tables;
+  std::optional<PredictionTableSpec> prediction;
+  std::vector<ExperimentCase> cases;
   int bootstrap_samples = 1000;
   std::uint64_t bootstrap_seed = 2024;
 };
@@ -103,11 +136,14 @@ struct ExperimentReport {
   int cells_reused = 0;    ///< finished before (resumed)
   int cells_missing = 0;   ///< other shards' (not here yet)
   std::vector<std::filesystem::path> tables;  ///< the files written
+  std::vector<std::filesystem::path> cases;   ///< case folders written or found finished
 };
 
 /// Runs the cells of this shard that are not finished yet (a cell is finished when its
 /// results.csv exists; written atomically), then writes tables/<name>.md and .csv for every table
-/// from the cells present. Throws std::runtime_error on bad input.
+/// from the cells present; shard 1 also computes Table 1 (prediction/<suite>.json, reused when
+/// present) and the case figures (cases/<name>/, reused when case.json exists). Throws
+/// std::runtime_error on bad input.
 ExperimentReport run_experiments(const ExperimentPlan& plan, const ExperimentOptions& options, std::ostream& log);
 
 }  // namespace uap::sim

@@ -25,4 +25,19 @@ struct RunRenderOptions {
 std::vector<std::filesystem::path> render_run(const scenario::Scenario& scenario, const SimulationResult& result,
                                               const std::filesystem::path& dir, const RunRenderOptions& options);
 
+/// One closed-loop run among those compared on the same scenario.
+struct ComparedRun {
+  std::string label;  ///< e.g. "sau_lau_eu_avgr / sampling"
+  SimulationResult result;
+};
+
+/// The paper's case figures for several runs of one scenario: `timeseries_png` with three panels
+/// (speed [m/s], risk (ground truth), risk (prediction) over time, one colour per run, outcome in
+/// the legend) and `scene_png` (the road, the goal, every obstacle's recorded path, and each run's
+/// driven path in its colour, ending in a dot on success and a cross on a collision). Returns the
+/// files written; throws std::runtime_error when one cannot be written or no run is given.
+std::vector<std::filesystem::path> render_comparison(const scenario::Scenario& scenario, const std::vector<ComparedRun>& runs,
+                                                     const std::filesystem::path& timeseries_png,
+                                                     const std::filesystem::path& scene_png, const std::string& title);
+
 }  // namespace uap::sim
