@@ -113,14 +113,22 @@ torch::Tensor WaleNetImpl::decode(const torch::Tensor& input, std::int64_t steps
   return torch::stack(hs, 1);  // [N, T, hidden]
 }
 
+torch::Tensor WaleNetImpl::embedded_histories(const Batch& b) {
+  const std::int64_t N = b.nb_history.defined() ? b.nb_history.size(0) : 0;
+  const torch::Tensor seqs = N > 0 ? torch::cat({b.history, b.nb_history}, 0) : b.history;
+  return lrelu(embed(seqs), cfg.leaky_slope);
+}
+
 WaleNetImpl::Encoded WaleNetImpl::encode(const Batch& b) {
+  const auto enc = encoder->forward(embedded_histories(b));
+  return encode_from(b, std::get<1>(enc).squeeze(0));  // [B + N, encoder]
+}
+
+WaleNetImpl::Encoded WaleNetImpl::encode_from(const Batch& b, const torch::Tensor& hn) {
   const double s = cfg.leaky_slope;
   const FeatureConfig& f = cfg.features;
   const std::int64_t B = b.size, K = cfg.modes, cells = f.grid_cells();
   const std::int64_t N = b.nb_history.defined() ? b.nb_history.size(0) : 0;
-  const torch::Tensor seqs = N > 0 ? torch::cat({b.history, b.nb_history}, 0) : b.history;
-  const auto enc = encoder->forward(lrelu(embed(seqs), s));
-  const torch::Tensor hn = std::get<1>(enc).squeeze(0);  // [B + N, encoder]
   const torch::Tensor dyn_f = lrelu(dyn(hn.narrow(0, 0, B)), s);
   torch::Tensor grid = torch::zeros({B * cells, static_cast<std::int64_t>(cfg.encoder)});
   if (N > 0) grid = grid.index_copy(0, b.nb_index, hn.narrow(0, B, N));
@@ -185,13 +193,41 @@ std::vector<RawPrediction> predict_ensemble(const std::vector<PredictionNetwork>
   const Batch b = make_batch(agents, c.features);
   const auto M = static_cast<std::int64_t>(members.size());
   const std::int64_t Hd = c.decoder, T = c.features.future_steps;
-  // Encoders per member; the decoders of all members step together (batched matmuls): the
-  // decoder loop is the cost of inference, and M small matmuls per step cost M times the overhead.
-  std::vector<torch::Tensor> log_w, gi, whh, bhh;
+  // The history GRUs and the decoder GRUs of all members step together (batched matmuls, the same
+  // equations and gate order as torch's GRU): the two recurrent loops are the cost of inference,
+  // and M small matmuls per step cost M times the dispatch overhead of one batched one.
+  const std::int64_t He = c.encoder;
+  std::vector<torch::Tensor> xs, e_wih, e_whh, e_bih, e_bhh;
   for (const auto& m : members) {
     WaleNetImpl& net = *m.impl().net;
     net.eval();
-    const WaleNetImpl::Encoded e = net.encode(b);
+    xs.push_back(net.embedded_histories(b));
+    for (const auto& p : net.encoder->named_parameters()) {
+      if (p.key() == "weight_ih_l0") e_wih.push_back(p.value().t());
+      else if (p.key() == "weight_hh_l0") e_whh.push_back(p.value().t());
+      else if (p.key() == "bias_ih_l0") e_bih.push_back(p.value().unsqueeze(0));
+      else if (p.key() == "bias_hh_l0") e_bhh.push_back(p.value().unsqueeze(0));
+    }
+  }
+  const torch::Tensor x = torch::stack(xs, 0);  // [M, S, H, E]
+  const std::int64_t S = x.size(1), Th = x.size(2);
+  const torch::Tensor e_gi =
+      torch::baddbmm(torch::stack(e_bih, 0), x.reshape({M, S * Th, x.size(3)}), torch::stack(e_wih, 0).contiguous())
+          .view({M, S, Th, 3 * He});
+  const torch::Tensor ew = torch::stack(e_whh, 0).contiguous(), eb = torch::stack(e_bhh, 0);
+  torch::Tensor he = torch::zeros({M, S, He});
+  for (std::int64_t t = 0; t < Th; ++t) {
+    const torch::Tensor gt = e_gi.select(2, t);
+    const torch::Tensor gh = torch::baddbmm(eb, he, ew);
+    const torch::Tensor r = torch::sigmoid(gt.narrow(2, 0, He) + gh.narrow(2, 0, He));
+    const torch::Tensor z = torch::sigmoid(gt.narrow(2, He, He) + gh.narrow(2, He, He));
+    const torch::Tensor n = torch::tanh(gt.narrow(2, 2 * He, He) + r * gh.narrow(2, 2 * He, He));
+    he = (1 - z) * n + z * he;
+  }
+  std::vector<torch::Tensor> log_w, gi, whh, bhh;
+  for (std::size_t mi = 0; mi < members.size(); ++mi) {
+    WaleNetImpl& net = *members[mi].impl().net;
+    const WaleNetImpl::Encoded e = net.encode_from(b, he[static_cast<std::int64_t>(mi)]);
     log_w.push_back(e.log_w);
     gi.push_back(torch::linear(e.decoder_input, net.dec_w_ih, net.dec_b_ih));
     whh.push_back(net.dec_w_hh.t());

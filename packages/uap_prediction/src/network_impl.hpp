@@ -37,6 +37,10 @@ struct WaleNetImpl : torch::nn::Module {
     torch::Tensor decoder_input;  ///< [B K, context + K]
   };
   Encoded encode(const Batch& b);
+  /// encode = encode_from(embedded histories through the encoder GRU): the parts, for the joint
+  /// history encoding of an ensemble.
+  torch::Tensor embedded_histories(const Batch& b);  ///< [B + N, H, embedding]: targets, then neighbours
+  Encoded encode_from(const Batch& b, const torch::Tensor& hn);  ///< hn: the GRU's last state [B + N, encoder]
   torch::Tensor decode(const torch::Tensor& input, std::int64_t steps);
   NetOutput head(const Batch& b, const torch::Tensor& log_w, const torch::Tensor& decoded);
 
