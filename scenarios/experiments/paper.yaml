@@ -151,3 +151,14 @@ experiments:
       suite: real
       select: {succeeds: sau_lau_eu_avgr, fails: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc]}
       methods: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc, sau_lau_eu_avgr]
+    # where uncertainty-aware planning helps at all: the comprehensive method reaches the goal and CV does not
+    - name: comprehensive_not_cv
+      title: "SAU&LAU&EU reaches the goal, CV does not"
+      suite: generated
+      select: {succeeds: sau_lau_eu_avgr, fails: [cv]}
+      methods: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc, sau_lau_eu_avgr]
+    - name: comprehensive_not_cv_real
+      title: "SAU&LAU&EU reaches the goal, CV does not (real scenarios)"
+      suite: real
+      select: {succeeds: sau_lau_eu_avgr, fails: [cv]}
+      methods: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc, sau_lau_eu_avgr]

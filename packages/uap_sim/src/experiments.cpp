@@ -332,6 +332,7 @@ std::vector<fs::path> suite_scenarios(const ExperimentSuite& s, const Experiment
     // instead of the whole suite; its scenarios are spread over every kind as the full suite's
     const int count = o.quick ? std::max(5, 5 * s.quick_count) : s.count;
     source = o.out / "suites" / (o.quick ? s.name + "-quick" : s.name);
+    if (!fs::exists(source / "split.json") && o.tables_only) return {};  // nothing is computed
     if (!fs::exists(source / "split.json")) {
       log << "experiments: generating suite " << s.name << " (" << count << " scenarios, seed " << s.seed << ")\n";
       DatasetRequest req;
@@ -467,6 +468,10 @@ void write_prediction_table(const ExperimentPlan& plan, const PredictionTableSpe
     }
     const fs::path cache = cache_dir / (q.suite + ".json");
     nlohmann::json rows = nlohmann::json::array();
+    if (!fs::exists(cache) && o.tables_only) {
+      md << "(not computed yet)\n\n";
+      continue;
+    }
     if (fs::exists(cache)) {
       std::ifstream in(cache);
       try {
@@ -552,7 +557,7 @@ void run_plan_case(const ExperimentPlan& plan, const ExperimentCase& c, const Ex
     return;
   }
   const auto here = present.find(c.suite);
-  if (here == present.end() || !here->second) return;
+  if (here == present.end() || !here->second || o.tables_only) return;
   const std::vector<fs::path>& files = scenarios.at(c.suite);
   fs::path chosen;
   std::string why;
@@ -657,7 +662,8 @@ ExperimentReport run_experiments(const ExperimentPlan& plan, const ExperimentOpt
       ++report.cells_reused;
       continue;
     }
-    if (static_cast<int>(i % static_cast<std::size_t>(o.shard_count)) != o.shard_index - 1 || !present[c.suite]) {
+    if (o.tables_only || static_cast<int>(i % static_cast<std::size_t>(o.shard_count)) != o.shard_index - 1 ||
+        !present[c.suite]) {
       ++report.cells_missing;
       continue;
     }

@@ -88,6 +88,23 @@ TEST(Experiments, RefusesBadPlansNamingTheEntry) {
   fs::remove_all(dir);
 }
 
+TEST(Experiments, TablesOnlyComputesNothing) {
+  const fs::path dir = temp_dir("tables_only");
+  const sim::ExperimentPlan plan = sim::load_experiment_plan(write_plan(dir, kTables));
+  sim::ExperimentOptions o;
+  o.out = dir / "out";
+  o.quick = true;
+  o.progress = false;
+  o.tables_only = true;
+  std::ostringstream log;
+  const sim::ExperimentReport r = sim::run_experiments(plan, o, log);
+  EXPECT_EQ(r.cells_run, 0);
+  EXPECT_FALSE(fs::exists(o.out / "cells-quick"));
+  EXPECT_FALSE(fs::exists(o.out / "suites")) << "the generated suite was made";
+  EXPECT_NE(read(o.out / "tables-quick/t_a.md").find("| CV | sampling | – | not run yet"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST(Experiments, QuickRunWritesEveryTableThenResumesAndShardsToTheSameTables) {
   const fs::path dir = temp_dir("run");
   const sim::ExperimentPlan plan = sim::load_experiment_plan(write_plan(dir, kTables));

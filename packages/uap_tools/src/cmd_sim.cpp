@@ -272,6 +272,7 @@ struct ExperimentsArgs {
   int jobs = 1;
   std::string shard;
   bool quiet = false;
+  bool tables_only = false;
 };
 
 int run_experiments(const ExperimentsArgs& a) {
@@ -282,6 +283,7 @@ int run_experiments(const ExperimentsArgs& a) {
     o.quick = a.quick;
     o.jobs = std::max(1, a.jobs);
     o.progress = !a.quiet;
+    o.tables_only = a.tables_only;
     if (!a.shard.empty()) sim::parse_shard(a.shard, o.shard_index, o.shard_count);
     const sim::ExperimentReport rep = sim::run_experiments(plan, o, std::cerr);
     for (const auto& t : rep.tables) {
@@ -378,6 +380,8 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   xp->add_option("--jobs", x->jobs, "worker processes (default 1)");
   xp->add_option("--shard", x->shard, "i/n: run the i-th of n disjoint sets of cells (tables show what is present)");
   xp->add_flag("--quiet", x->quiet, "no progress bars");
+  xp->add_flag("--tables-only", x->tables_only,
+               "compute nothing (no cell, Table 1 or case): write the tables from what DIR holds");
   out.push_back({xp, [x] { return run_experiments(*x); }});
 }
 

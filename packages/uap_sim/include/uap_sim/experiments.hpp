@@ -105,6 +105,7 @@ struct ExperimentOptions {
   int shard_index = 1;        ///< run the cells i, i + n, ... of the plan's cell list
   int shard_count = 1;
   bool progress = true;
+  bool tables_only = false;   ///< compute nothing: write the tables from the cells present
 };
 
 /// One evaluation of the plan: suite x method x planner x perception.
