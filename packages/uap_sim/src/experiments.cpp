@@ -371,6 +371,17 @@ std::vector<fs::path> suite_scenarios(const ExperimentSuite& s, const Experiment
   return o.quick ? spread(files, s.quick_count) : files;
 }
 
+// tables/<name>.md and .csv (tables-quick/ under --quick), atomically.
+void save_table(const ExperimentOptions& o, const std::string& name, const std::string& md, const std::string& csv,
+                ExperimentReport& report) {
+  const fs::path dir = o.out / (o.quick ? "tables-quick" : "tables");
+  fs::create_directories(dir);
+  write_file_atomically(dir / (name + ".md"), md);
+  write_file_atomically(dir / (name + ".csv"), csv);
+  report.tables.push_back(dir / (name + ".md"));
+  report.tables.push_back(dir / (name + ".csv"));
+}
+
 void write_table(const ExperimentPlan& plan, const ExperimentTable& t, const ExperimentOptions& o,
                  const std::map<std::string, bool>& suite_present, ExperimentReport& report) {
   std::ostringstream md, csv;
@@ -420,12 +431,7 @@ void write_table(const ExperimentPlan& plan, const ExperimentTable& t, const Exp
       md << "\n";
     }
   }
-  const fs::path dir = o.out / (o.quick ? "tables-quick" : "tables");
-  fs::create_directories(dir);
-  write_file_atomically(dir / (t.name + ".md"), md.str());
-  write_file_atomically(dir / (t.name + ".csv"), csv.str());
-  report.tables.push_back(dir / (t.name + ".md"));
-  report.tables.push_back(dir / (t.name + ".csv"));
+  save_table(o, t.name, md.str(), csv.str(), report);
 }
 
 namespace pr = uap::prediction;
@@ -441,7 +447,7 @@ const std::vector<std::string> kTable1Metrics{"ade", "fde", "nll", "wade", "wfde
 
 // Table 1: CV and every model on each suite (uap eval-prediction's metrics); each suite's rows are
 // kept in prediction/<suite>.json and reused.
-void write_prediction_table(const ExperimentPlan& plan, const PredictionTableSpec& t, const ExperimentOptions& o,
+void write_prediction_table(const PredictionTableSpec& t, const ExperimentOptions& o,
                             const std::map<std::string, std::vector<fs::path>>& scenarios,
                             const std::map<std::string, bool>& present, std::ostream& log, ExperimentReport& report) {
   const fs::path cache_dir = o.out / (o.quick ? "prediction-quick" : "prediction");
@@ -538,13 +544,7 @@ void write_prediction_table(const ExperimentPlan& plan, const PredictionTableSpe
     }
     md << "\n";
   }
-  const fs::path dir = o.out / (o.quick ? "tables-quick" : "tables");
-  fs::create_directories(dir);
-  write_file_atomically(dir / (t.name + ".md"), md.str());
-  write_file_atomically(dir / (t.name + ".csv"), csv.str());
-  report.tables.push_back(dir / (t.name + ".md"));
-  report.tables.push_back(dir / (t.name + ".csv"));
-  (void)plan;
+  save_table(o, t.name, md.str(), csv.str(), report);
 }
 
 // One case figure: find its scenario (named, or selected from finished cells) and run uap compare's case.
@@ -689,7 +689,7 @@ ExperimentReport run_experiments(const ExperimentPlan& plan, const ExperimentOpt
   }
   for (const auto& t : active.tables) write_table(active, t, o, present, report);
   if (o.shard_index == 1) {
-    if (plan.prediction) write_prediction_table(plan, *plan.prediction, o, scenarios, present, log, report);
+    if (plan.prediction) write_prediction_table(*plan.prediction, o, scenarios, present, log, report);
     for (const auto& c : plan.cases) run_plan_case(plan, c, o, scenarios, present, log, report);
   }
   return report;

@@ -203,19 +203,37 @@ void draw_frame(const scenario::Scenario& sc, const SimulationResult& res, std::
   save_png(surface, file);
 }
 
-void draw_panel(const Ctx& cr, double x0, double y0, double w, double h, const std::string& title,
-                const std::vector<double>& t, const std::vector<double>& y, double t_max) {
+struct Rgb {
+  double r, g, b;
+};
+
+// Distinguishable on white, in the order runs are given.
+const std::vector<Rgb> kPalette{{0.12, 0.47, 0.71}, {0.89, 0.10, 0.11}, {0.20, 0.63, 0.17}, {1.00, 0.50, 0.00},
+                                {0.42, 0.24, 0.60}, {0.65, 0.34, 0.16}, {0.97, 0.51, 0.75}, {0.40, 0.40, 0.40}};
+
+Rgb colour(std::size_t i) { return kPalette[i % kPalette.size()]; }
+
+struct Series {
+  std::vector<double> t, y;  ///< y < 0: not computed at that step
+};
+
+// One panel: a framed plot of y over t per series (colour k of the palette, or `colours`), with
+// its title, y maximum and t maximum; "not computed" when no series has a value >= 0.
+void draw_multi_panel(const Ctx& cr, double x0, double y0, double w, double h, const std::string& title,
+                      const std::vector<Series>& series, double t_max, const std::vector<Rgb>& colours = {}) {
   cr->set_source_rgb(0, 0, 0);
   cr->set_line_width(1.0);
   cr->rectangle(x0, y0, w, h);
   cr->stroke();
   text(cr, x0, y0 - 6, title, 13);
-  bool any = false;
   double ymax = 0.0;
-  for (const double v : y) {
-    if (v >= 0) {
-      any = true;
-      ymax = std::max(ymax, v);
+  bool any = false;
+  for (const Series& s : series) {
+    for (const double v : s.y) {
+      if (v >= 0) {
+        any = true;
+        ymax = std::max(ymax, v);
+      }
     }
   }
   if (!any) {
@@ -231,21 +249,29 @@ void draw_panel(const Ctx& cr, double x0, double y0, double w, double h, const s
   text(cr, x0 - 15, y0 + h, "0", 11);
   std::snprintf(buf, sizeof buf, "%.1f s", t_max);
   text(cr, x0 + w - 30, y0 + h + 14, buf, 11);
-  cr->set_source_rgb(0.1, 0.3, 0.8);
-  cr->set_line_width(1.8);
-  bool first = true;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    if (y[i] < 0) {
-      first = true;
-      continue;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const Rgb c = k < colours.size() ? colours[k] : colour(k);
+    cr->set_source_rgb(c.r, c.g, c.b);
+    cr->set_line_width(colours.empty() ? 1.6 : 1.8);
+    bool first = true;
+    for (std::size_t i = 0; i < series[k].t.size(); ++i) {
+      if (series[k].y[i] < 0) {
+        first = true;
+        continue;
+      }
+      const double px = x0 + w * series[k].t[i] / std::max(t_max, 1e-9);
+      const double py = y0 + h - h * series[k].y[i] / ymax;
+      if (first) cr->move_to(px, py);
+      else cr->line_to(px, py);
+      first = false;
     }
-    const double px = x0 + w * t[i] / std::max(t_max, 1e-9);
-    const double py = y0 + h - h * y[i] / ymax;
-    if (first) cr->move_to(px, py);
-    else cr->line_to(px, py);
-    first = false;
+    cr->stroke();
   }
-  cr->stroke();
+}
+
+void draw_panel(const Ctx& cr, double x0, double y0, double w, double h, const std::string& title,
+                const std::vector<double>& t, const std::vector<double>& y, double t_max) {
+  draw_multi_panel(cr, x0, y0, w, h, title, {Series{t, y}}, t_max, {Rgb{0.1, 0.3, 0.8}});
 }
 
 }  // namespace
@@ -287,70 +313,6 @@ std::vector<std::filesystem::path> render_run(const scenario::Scenario& sc, cons
 
 namespace {
 
-struct Rgb {
-  double r, g, b;
-};
-
-// Distinguishable on white, in the order runs are given.
-const std::vector<Rgb> kPalette{{0.12, 0.47, 0.71}, {0.89, 0.10, 0.11}, {0.20, 0.63, 0.17}, {1.00, 0.50, 0.00},
-                                {0.42, 0.24, 0.60}, {0.65, 0.34, 0.16}, {0.97, 0.51, 0.75}, {0.40, 0.40, 0.40}};
-
-Rgb colour(std::size_t i) { return kPalette[i % kPalette.size()]; }
-
-struct Series {
-  std::vector<double> t, y;  ///< y < 0: not computed at that step
-};
-
-void draw_multi_panel(const Ctx& cr, double x0, double y0, double w, double h, const std::string& title,
-                      const std::vector<Series>& series, double t_max) {
-  cr->set_source_rgb(0, 0, 0);
-  cr->set_line_width(1.0);
-  cr->rectangle(x0, y0, w, h);
-  cr->stroke();
-  text(cr, x0, y0 - 6, title, 13);
-  double ymax = 0.0;
-  bool any = false;
-  for (const Series& s : series) {
-    for (const double v : s.y) {
-      if (v >= 0) {
-        any = true;
-        ymax = std::max(ymax, v);
-      }
-    }
-  }
-  if (!any) {
-    cr->set_source_rgb(0.5, 0.5, 0.5);
-    text(cr, x0 + 0.5 * w - 60, y0 + 0.5 * h, "not computed", 14);
-    return;
-  }
-  ymax = ymax > 0 ? ymax * 1.1 : 1.0;
-  cr->set_source_rgb(0.3, 0.3, 0.3);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3g", ymax);
-  text(cr, x0 - 45, y0 + 10, buf, 11);
-  text(cr, x0 - 15, y0 + h, "0", 11);
-  std::snprintf(buf, sizeof buf, "%.1f s", t_max);
-  text(cr, x0 + w - 30, y0 + h + 14, buf, 11);
-  for (std::size_t k = 0; k < series.size(); ++k) {
-    const Rgb c = colour(k);
-    cr->set_source_rgb(c.r, c.g, c.b);
-    cr->set_line_width(1.6);
-    bool first = true;
-    for (std::size_t i = 0; i < series[k].t.size(); ++i) {
-      if (series[k].y[i] < 0) {
-        first = true;
-        continue;
-      }
-      const double px = x0 + w * series[k].t[i] / std::max(t_max, 1e-9);
-      const double py = y0 + h - h * series[k].y[i] / ymax;
-      if (first) cr->move_to(px, py);
-      else cr->line_to(px, py);
-      first = false;
-    }
-    cr->stroke();
-  }
-}
-
 std::string legend_entry(const ComparedRun& r, double dt) {
   std::string s = r.label + ": " + std::string(to_string(r.result.outcome));
   char buf[64];
@@ -381,7 +343,7 @@ std::vector<std::filesystem::path> render_comparison(const scenario::Scenario& s
   }
   const int W = 1000;
   const int legend_h = 22 * static_cast<int>(runs.size()) + 10;
-  const int H = 700 + legend_h;
+  const int H = 720 + legend_h;
   {
     auto surface = Cairo::ImageSurface::create(Cairo::Surface::Format::ARGB32, W, H);
     auto cr = Cairo::Context::create(surface);
