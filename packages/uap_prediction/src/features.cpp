@@ -201,12 +201,7 @@ std::vector<core::ObservedObstacle> observe_recorded(const scenario::Scenario& s
       smp.step = k;
       if (const auto st = ob.state_at(k)) {
         smp.observed = true;
-        smp.state.t_s = k * s.dt;
-        smp.state.x = st->position.x();
-        smp.state.y = st->position.y();
-        smp.state.yaw = st->orientation;
-        smp.state.v = st->velocity;
-        smp.state.a = st->acceleration.value_or(0.0);
+        smp.state = scenario::to_state(*st, k * s.dt);
       }
       o.history.push_back(smp);
     }

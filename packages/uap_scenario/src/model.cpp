@@ -151,4 +151,15 @@ std::size_t Scenario::count(ObstacleRole role) const {
       std::count_if(obstacles.begin(), obstacles.end(), [role](const Obstacle& o) { return o.role == role; }));
 }
 
+core::State to_state(const ObstacleState& s, double t_s) {
+  core::State out;
+  out.t_s = t_s;
+  out.x = s.position.x();
+  out.y = s.position.y();
+  out.yaw = s.orientation;
+  out.v = s.velocity;
+  out.a = s.acceleration.value_or(0.0);
+  return out;
+}
+
 }  // namespace uap::scenario

@@ -324,6 +324,23 @@ TEST(Model, StateAtAndLastStep) {
   EXPECT_FALSE(o.state_at(4));
 }
 
+TEST(Model, ToStateCopiesTheRecordedStateAtTheGivenTime) {
+  ObstacleState st;
+  st.time_step = 7;
+  st.position = Vec2(3.0, -4.0);
+  st.orientation = 0.3;
+  st.velocity = 12.5;
+  const core::State a = to_state(st, 0.9);
+  EXPECT_DOUBLE_EQ(a.t_s, 0.9);
+  EXPECT_DOUBLE_EQ(a.x, 3.0);
+  EXPECT_DOUBLE_EQ(a.y, -4.0);
+  EXPECT_DOUBLE_EQ(a.yaw, 0.3);
+  EXPECT_DOUBLE_EQ(a.v, 12.5);
+  EXPECT_DOUBLE_EQ(a.a, 0.0);  // no recorded acceleration
+  st.acceleration = -2.0;
+  EXPECT_DOUBLE_EQ(to_state(st, 0.0).a, -2.0);
+}
+
 TEST(Model, LaneletLookupNamesTheId) {
   Scenario sc;
   try {

@@ -35,14 +35,7 @@ Outcome parse_outcome(std::string_view s) {
 }
 
 core::State initial_ego_state(const scenario::Scenario& sc, const scenario::PlanningProblem& p) {
-  core::State s;
-  s.t_s = p.initial_state.time_step * sc.dt;
-  s.x = p.initial_state.position.x();
-  s.y = p.initial_state.position.y();
-  s.yaw = p.initial_state.orientation;
-  s.v = p.initial_state.velocity;
-  s.a = p.initial_state.acceleration.value_or(0.0);
-  return s;
+  return scenario::to_state(p.initial_state, p.initial_state.time_step * sc.dt);
 }
 
 namespace {
@@ -157,12 +150,7 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& sc, int planning_problem_id, Si
       w.is_static = is_static;
       w.length_m = o.length();
       w.width_m = o.width();
-      w.state.t_s = k * sc.dt;
-      w.state.x = st->position.x();
-      w.state.y = st->position.y();
-      w.state.yaw = st->orientation;
-      w.state.v = st->velocity;
-      w.state.a = st->acceleration.value_or(0.0);
+      w.state = scenario::to_state(*st, k * sc.dt);
       if (const auto* r = std::get_if<scenario::Rectangle>(&o.shape)) {
         // A rectangle may be offset / rotated inside the obstacle frame.
         const core::Vec2 off(r->center.x() * std::cos(w.state.yaw) - r->center.y() * std::sin(w.state.yaw),

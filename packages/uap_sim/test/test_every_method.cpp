@@ -33,6 +33,6 @@ TEST_P(EveryMethod, RunsOneScenarioEndToEnd) {
 }
 
 INSTANTIATE_TEST_SUITE_P(MethodsYaml, EveryMethod, ::testing::ValuesIn(method_names()),
-                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
 }  // namespace

@@ -81,6 +81,10 @@ struct ObstacleState {
   std::optional<double> slip_angle;
 };
 
+/// The recorded state as a core::State at time `t_s` (a missing acceleration is 0); the obstacle's
+/// own frame, before any shape offset.
+[[nodiscard]] core::State to_state(const ObstacleState& s, double t_s);
+
 /// Occupancy of a set-based prediction at a time step (interval of steps).
 struct Occupancy {
   IntInterval time;
