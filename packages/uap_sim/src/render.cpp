@@ -64,6 +64,26 @@ void polyline(const Ctx& cr, const View& v, const core::Trajectory& t) {
   }
 }
 
+// The lanelets (grey) and the goal regions (green).
+void draw_road(const Ctx& cr, const View& v, const scenario::Scenario& sc) {
+  for (const auto& [id, l] : sc.lanelets) {
+    poly(cr, v, core::lanelet_polygon(l.left_bound, l.right_bound));
+    cr->set_source_rgb(0.86, 0.86, 0.86);
+    cr->fill_preserve();
+    cr->set_source_rgb(0.6, 0.6, 0.6);
+    cr->set_line_width(0.8);
+    cr->stroke();
+  }
+  for (const auto& pp : sc.planning_problems) {
+    for (const auto& g : pp.goals) {
+      if (!g.position) continue;
+      for (const auto& sh : g.position->shapes) poly(cr, v, scenario::shape_polygon(sh, core::Vec2::Zero(), 0.0));
+      cr->set_source_rgba(0.15, 0.7, 0.25, 0.35);
+      cr->fill();
+    }
+  }
+}
+
 // Predicted Gaussians (2-sigma ellipses every 5th step, member x mode), the candidates coloured by
 // tier (valid green, collision check failed orange, off road purple, infeasible grey; emergency
 // dashed) and the chosen trajectory (black).
@@ -128,22 +148,7 @@ void draw_frame(const scenario::Scenario& sc, const SimulationResult& res, std::
   cr->set_source_rgb(1, 1, 1);
   cr->paint();
   View v{rec.ego.x, rec.ego.y, std::min(o.width_px, o.height_px) / (2.0 * o.view_ahead_m), o.width_px, o.height_px};
-  for (const auto& [id, l] : sc.lanelets) {
-    poly(cr, v, core::lanelet_polygon(l.left_bound, l.right_bound));
-    cr->set_source_rgb(0.86, 0.86, 0.86);
-    cr->fill_preserve();
-    cr->set_source_rgb(0.6, 0.6, 0.6);
-    cr->set_line_width(0.8);
-    cr->stroke();
-  }
-  for (const auto& pp : sc.planning_problems) {
-    for (const auto& g : pp.goals) {
-      if (!g.position) continue;
-      for (const auto& sh : g.position->shapes) poly(cr, v, scenario::shape_polygon(sh, core::Vec2::Zero(), 0.0));
-      cr->set_source_rgba(0.15, 0.7, 0.25, 0.35);
-      cr->fill();
-    }
-  }
+  draw_road(cr, v, sc);
   const std::set<int> seen(rec.observed_ids.begin(), rec.observed_ids.end());
   const bool planned = idx + 1 < res.steps.size();  // the terminal step has no observation
   for (const auto& ob : sc.obstacles) {
@@ -386,22 +391,7 @@ std::vector<std::filesystem::path> render_comparison(const scenario::Scenario& s
   cr->paint();
   cr->save();
   cr->translate(0, legend_h);
-  for (const auto& [id, l] : sc.lanelets) {
-    poly(cr, v, core::lanelet_polygon(l.left_bound, l.right_bound));
-    cr->set_source_rgb(0.88, 0.88, 0.88);
-    cr->fill_preserve();
-    cr->set_source_rgb(0.65, 0.65, 0.65);
-    cr->set_line_width(0.8);
-    cr->stroke();
-  }
-  for (const auto& pp : sc.planning_problems) {
-    for (const auto& g : pp.goals) {
-      if (!g.position) continue;
-      for (const auto& sh : g.position->shapes) poly(cr, v, scenario::shape_polygon(sh, core::Vec2::Zero(), 0.0));
-      cr->set_source_rgba(0.15, 0.7, 0.25, 0.35);
-      cr->fill();
-    }
-  }
+  draw_road(cr, v, sc);
   // Obstacles: their recorded paths (grey) and where they start (outlined).
   for (const auto& ob : sc.obstacles) {
     if (!ob.initial_state) continue;
