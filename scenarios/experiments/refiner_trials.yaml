@@ -9,3 +9,9 @@ methods:
   cv_refined_steering_rate_80: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/steering_rate_80.yaml}
   cv_refined_comparison_steer_500_jerk_5: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/comparison_steer_500_jerk_5.yaml}
   cv_refined_comparison_steer_2000_jerk_10: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/comparison_steer_2000_jerk_10.yaml}
+  cv_refined_cut_lat0.02_head0_curv2: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/cut_lat0.02_head0_curv2.yaml}
+  cv_refined_abs2: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/abs2.yaml}
+  cv_refined_abs10: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/abs10.yaml}
+  cv_refined_abs10_cmp: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/abs10_cmp.yaml}
+  cv_refined_abs30_sq5_cmp: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/abs30_sq5_cmp.yaml}
+  cv_refined_cut_abs10_cmp: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/cut_abs10_cmp.yaml}

@@ -22,6 +22,8 @@ refiner:
     heading: 2.0                       # (yaw_k - reference heading)^2, damps the receding-horizon weave [1/rad^2]
     jerk: 0.5                          # ((a_k - a_{k-1}) / dt)^2 [1/(m/s^3)^2]
     steering_rate: 20.0                # (L (kappa_k - kappa_{k-1}) / dt)^2, ~ steering rate^2 [1/(rad/s)^2]
+    steering_rate_abs: 0.0             # sqrt(r_k^2 + eps^2) - eps, r_k = L (kappa_k - kappa_{k-1}) / dt: smooth |steering rate| [1/(rad/s)]
+    steering_rate_abs_eps: 0.01        # eps of that smooth |.| [rad/s], > 0
     acceleration: 0.01                 # a_k^2 [1/(m/s^2)^2]
     curvature: 0.0                     # (L kappa_k)^2 [1]
     risk: 200.0                        # weight of the Gaussian risk potential [1]

@@ -57,6 +57,13 @@ RefinerConfig refiner_config_from_yaml(const YAML::Node& node) {
       {"lateral", [&](const YAML::Node& v, const std::string& k) { w.lateral = non_negative(v, k); }},
       {"jerk", [&](const YAML::Node& v, const std::string& k) { w.jerk = non_negative(v, k); }},
       {"steering_rate", [&](const YAML::Node& v, const std::string& k) { w.steering_rate = non_negative(v, k); }},
+      {"steering_rate_abs",
+       [&](const YAML::Node& v, const std::string& k) { w.steering_rate_abs = non_negative(v, k); }},
+      {"steering_rate_abs_eps",
+       [&](const YAML::Node& v, const std::string& k) {
+         w.steering_rate_abs_eps = non_negative(v, k);
+         if (!(w.steering_rate_abs_eps > 0.0)) throw std::invalid_argument("refiner config: '" + k + "' must be > 0");
+       }},
       {"acceleration", [&](const YAML::Node& v, const std::string& k) { w.acceleration = non_negative(v, k); }},
       {"curvature", [&](const YAML::Node& v, const std::string& k) { w.curvature = non_negative(v, k); }},
       {"risk", [&](const YAML::Node& v, const std::string& k) { w.risk = non_negative(v, k); }},

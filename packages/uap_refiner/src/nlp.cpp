@@ -43,6 +43,15 @@ RiskEval eval_risk(const RiskTerm& t, double x, double y, bool derivatives) {
   return e;
 }
 
+// Smooth |r|: sqrt(r^2 + eps^2) - eps, its first and second derivative in r.
+struct SmoothAbs {
+  double value, d1, d2;
+};
+SmoothAbs smooth_abs(double r, double eps) {
+  const double q = std::sqrt(r * r + eps * eps);
+  return {q - eps, r / q, eps * eps / (q * q * q)};
+}
+
 }  // namespace
 
 RefinerNlp::RefinerNlp(RefinerProblem problem) { set_problem(std::move(problem)); }
@@ -155,6 +164,7 @@ double RefinerNlp::objective(const double* z) const {
     const double steer_rate = L * (kap - k_prev) / p.dt_s;
     f += w.jerk * jerk * jerk + w.steering_rate * steer_rate * steer_rate + w.acceleration * a * a +
          w.curvature * L * L * kap * kap;
+    if (w.steering_rate_abs > 0.0) f += w.steering_rate_abs * smooth_abs(steer_rate, w.steering_rate_abs_eps).value;
   }
   return f;
 }
@@ -192,11 +202,15 @@ bool RefinerNlp::eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt
     const double kap = x[var(k, K)];
     const double da = a - (k == 0 ? p.initial.a : x[var(k - 1, A)]);
     const double dk = kap - (k == 0 ? p.initial.curvature : x[var(k - 1, K)]);
+    // d r / d kappa_k = L / dt, d r / d kappa_{k-1} = -L / dt
+    const double gabs = w.steering_rate_abs > 0.0
+                            ? w.steering_rate_abs * smooth_abs(L * dk / p.dt_s, w.steering_rate_abs_eps).d1 * L / p.dt_s
+                            : 0.0;
     grad_f[var(k, A)] += 2.0 * cj * da + 2.0 * w.acceleration * a;
-    grad_f[var(k, K)] += 2.0 * cs * dk + 2.0 * w.curvature * L * L * kap;
+    grad_f[var(k, K)] += 2.0 * cs * dk + 2.0 * w.curvature * L * L * kap + gabs;
     if (k > 0) {
       grad_f[var(k - 1, A)] -= 2.0 * cj * da;
-      grad_f[var(k - 1, K)] -= 2.0 * cs * dk;
+      grad_f[var(k - 1, K)] -= 2.0 * cs * dk + gabs;
     }
   }
   return true;
@@ -318,6 +332,17 @@ bool RefinerNlp::eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Num
     if (k >= 1) {
       values[cross + 2 * (k - 1)] -= cj;
       values[cross + 2 * (k - 1) + 1] -= cs;
+    }
+    if (w.steering_rate_abs > 0.0) {
+      // the smooth |r_k| couples kappa_k and kappa_{k-1} (kappa_{-1} is the fixed initial curvature)
+      const double k_prev = k == 0 ? p.initial.curvature : x[var(k - 1, K)];
+      const double r = L * (x[var(k, K)] - k_prev) / dt;
+      const double ha = obj_factor * w.steering_rate_abs * smooth_abs(r, w.steering_rate_abs_eps).d2 * L * L / (dt * dt);
+      h[tri(K, K)] += ha;
+      if (k >= 1) {
+        values[21 * (k - 1) + tri(K, K)] += ha;
+        values[cross + 2 * (k - 1) + 1] -= ha;
+      }
     }
     // constraint curvature
     const double psi = x[var(k, PSI)], v = x[var(k, V)], kap = x[var(k, K)];

@@ -29,6 +29,8 @@ TEST(RefinerConfig, ShippedFileHoldsTheDefaults) {
   EXPECT_DOUBLE_EQ(c.weights.lateral, d.weights.lateral);
   EXPECT_DOUBLE_EQ(c.weights.jerk, d.weights.jerk);
   EXPECT_DOUBLE_EQ(c.weights.steering_rate, d.weights.steering_rate);
+  EXPECT_DOUBLE_EQ(c.weights.steering_rate_abs, d.weights.steering_rate_abs);
+  EXPECT_DOUBLE_EQ(c.weights.steering_rate_abs_eps, d.weights.steering_rate_abs_eps);
   EXPECT_DOUBLE_EQ(c.weights.acceleration, d.weights.acceleration);
   EXPECT_DOUBLE_EQ(c.weights.curvature, d.weights.curvature);
   EXPECT_DOUBLE_EQ(c.weights.risk, d.weights.risk);
@@ -49,6 +51,11 @@ TEST(RefinerConfig, ReadsValuesAndRefusesBadOnes) {
   EXPECT_THROW((void)refiner_config_from_yaml(YAML::Load("{nope: 1}")), std::invalid_argument);
   EXPECT_THROW((void)refiner_config_from_yaml(YAML::Load("{weights: {nope: 1}}")), std::invalid_argument);
   EXPECT_THROW((void)refiner_config_from_yaml(YAML::Load("{dt_s: -1}")), std::invalid_argument);
+  const RefinerConfig a = refiner_config_from_yaml(YAML::Load("{weights: {steering_rate_abs: 4, steering_rate_abs_eps: 0.2}}"));
+  EXPECT_DOUBLE_EQ(a.weights.steering_rate_abs, 4.0);
+  EXPECT_DOUBLE_EQ(a.weights.steering_rate_abs_eps, 0.2);
+  EXPECT_THROW((void)refiner_config_from_yaml(YAML::Load("{weights: {steering_rate_abs_eps: 0}}")), std::invalid_argument);
+  EXPECT_THROW((void)refiner_config_from_yaml(YAML::Load("{weights: {steering_rate_abs: -1}}")), std::invalid_argument);
   EXPECT_THROW((void)refiner_config_from_yaml(YAML::Load("{horizon_steps: abc}")), std::invalid_argument);
   EXPECT_THROW((void)load_refiner_config("/nonexistent/refiner.yaml"), std::invalid_argument);
 }

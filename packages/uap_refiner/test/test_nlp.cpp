@@ -48,6 +48,8 @@ RefinerProblem random_problem(unsigned seed, const core::ReferencePath& ref, cor
   RefinerConfig cfg;
   cfg.risk.cutoff_m = 1e3;  // keep every term: the checker should see them all
   cfg.horizon_steps = N;
+  cfg.weights.steering_rate_abs = 3.0;  // off by default: the checker must see it
+  cfg.weights.steering_rate_abs_eps = 0.05;
   return build_problem(ctx, warm, uv(rng), cfg);
 }
 

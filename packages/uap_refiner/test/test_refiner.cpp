@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <thread>
 
@@ -77,6 +78,34 @@ TEST(Refiner, RefinedTrajectorySatisfiesDynamicsAndLimits) {
     // it moved towards the desired speed
     EXPECT_GT(s.back().v, 9.5);
   }
+}
+
+// The smooth |steering rate| term: on scenes whose obstacles bend the path, it lowers the total
+// variation of the curvature, which the squared term alone leaves to small weaves.
+TEST(Refiner, SmoothAbsoluteSteeringRateLowersTheCurvatureVariation) {
+  const core::ReferencePath ref = test::straight_path();
+  RefinerConfig with_abs = test_config();
+  with_abs.weights.steering_rate_abs = 30.0;
+  const Refiner plain(test_config()), abs(with_abs);
+  const auto variation = [](const core::Trajectory& t) {
+    double tv = 0.0;
+    for (std::size_t k = 1; k < t.states.size(); ++k) tv += std::abs(t.states[k].curvature - t.states[k - 1].curvature);
+    return tv;
+  };
+  double tv_plain = 0.0, tv_abs = 0.0;
+  for (unsigned seed : {11U, 12U, 13U, 14U}) {
+    std::mt19937 rng(seed);
+    const core::PredictionSet preds = test::random_predictions(rng, 6, 30);
+    const core::PlanningContext ctx = test::context(ref, &preds, 9.0, 0.3);
+    const core::Trajectory warm = test::straight_warm_start(9.0, 30, 0.3);
+    const RefineResult a = plain.refine(ctx, warm, 14.0), b = abs.refine(ctx, warm, 14.0);
+    ASSERT_TRUE(a.accepted && b.accepted) << a.ipopt_status << " / " << b.ipopt_status;
+    tv_plain += variation(a.trajectory);
+    tv_abs += variation(b.trajectory);
+  }
+  EXPECT_GT(tv_plain, 0.0);
+  EXPECT_LT(tv_abs, 0.8 * tv_plain) << tv_abs << " vs " << tv_plain;
+  std::printf("curvature variation: %.5f plain, %.5f with the smooth |steering rate|\n", tv_plain, tv_abs);
 }
 
 TEST(Refiner, KeepsMoreClearanceFromAnObstacleBesideTheLaneAtEqualProgress) {

@@ -325,6 +325,19 @@ std::string legend_entry(const ComparedRun& r, double dt) {
   return s + buf;
 }
 
+// One line per run from y = 44 down: its colour swatch at x, then legend_entry + suffix.
+void draw_legend(const Ctx& cr, double x, const std::vector<ComparedRun>& runs, double dt, const std::string& suffix) {
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Rgb c = colour(k);
+    const double y = 44 + 22.0 * static_cast<double>(k);
+    cr->set_source_rgb(c.r, c.g, c.b);
+    cr->rectangle(x, y - 10, 24, 6);
+    cr->fill();
+    cr->set_source_rgb(0, 0, 0);
+    text(cr, x + 32, y, legend_entry(runs[k], dt) + suffix, 12);
+  }
+}
+
 }  // namespace
 
 std::vector<std::filesystem::path> render_comparison(const scenario::Scenario& sc, const std::vector<ComparedRun>& runs,
@@ -356,15 +369,7 @@ std::vector<std::filesystem::path> render_comparison(const scenario::Scenario& s
     cr->paint();
     cr->set_source_rgb(0, 0, 0);
     text(cr, 20, 24, title, 14);
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      const Rgb c = colour(k);
-      const double y = 44 + 22.0 * static_cast<double>(k);
-      cr->set_source_rgb(c.r, c.g, c.b);
-      cr->rectangle(24, y - 10, 24, 6);
-      cr->fill();
-      cr->set_source_rgb(0, 0, 0);
-      text(cr, 56, y, legend_entry(runs[k], sc.dt), 12);
-    }
+    draw_legend(cr, 24, runs, sc.dt, "");
     const double top = 30.0 + legend_h;
     draw_multi_panel(cr, 70, top + 20, W - 100, 180, "speed [m/s]", speed, t_max);
     draw_multi_panel(cr, 70, top + 250, W - 100, 180, "risk (ground truth)", gt, t_max);
@@ -448,15 +453,7 @@ std::vector<std::filesystem::path> render_comparison(const scenario::Scenario& s
   cr->restore();
   cr->set_source_rgb(0, 0, 0);
   text(cr, 10, 22, title, 14);
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    const Rgb c = colour(k);
-    const double y = 44 + 22.0 * static_cast<double>(k);
-    cr->set_source_rgb(c.r, c.g, c.b);
-    cr->rectangle(14, y - 10, 24, 6);
-    cr->fill();
-    cr->set_source_rgb(0, 0, 0);
-    text(cr, 46, y, legend_entry(runs[k], sc.dt) + "  (path: dot = end, cross = collision)", 12);
-  }
+  draw_legend(cr, 14, runs, sc.dt, "  (path: dot = end, cross = collision)");
   text(cr, 10, SH - 12.0, "black: ego start · blue: obstacles at the start, grey: their recorded paths · green: goal", 12);
   save_png(surface, scene_png);
   return {timeseries_png, scene_png};

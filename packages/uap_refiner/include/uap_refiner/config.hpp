@@ -16,6 +16,10 @@ struct RefinerWeights {
   double heading = 2.0;          ///< (yaw_k - reference heading)^2, damps the receding-horizon weave [1/rad^2]
   double jerk = 0.5;             ///< ((a_k - a_{k-1}) / dt)^2 [1/(m/s^3)^2]
   double steering_rate = 20.0;   ///< (L (kappa_k - kappa_{k-1}) / dt)^2 ~ steering rate^2 [1/(rad/s)^2]
+  /// sqrt(r_k^2 + eps^2) - eps, r_k = L (kappa_k - kappa_{k-1}) / dt: a smooth |steering rate|, the
+  /// measure the evaluation reports (total variation); the square above leaves small weaves cheap
+  double steering_rate_abs = 0.0;       ///< [1/(rad/s)]
+  double steering_rate_abs_eps = 0.01;  ///< eps of the smooth |.| [rad/s], > 0
   double acceleration = 0.01;    ///< a_k^2, keeps the inputs well-posed [1/(m/s^2)^2]
   double curvature = 0.0;        ///< (L kappa_k)^2 [1]
   double risk = 200.0;           ///< weight of the Gaussian risk potential [1]
