@@ -15,3 +15,5 @@ methods:
   cv_refined_abs10_cmp: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/abs10_cmp.yaml}
   cv_refined_abs30_sq5_cmp: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/abs30_sq5_cmp.yaml}
   cv_refined_cut_abs10_cmp: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/cut_abs10_cmp.yaml}
+  cv_refined_abs30_eps0.1_sq5_cmp: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/abs30_eps0.1_sq5_cmp.yaml}
+  cv_refined_abs10_eps0.1_cmp: {planner: refined, predictor: cv, risk: sau, refiner_config: packages/uap_refiner/config/trials/abs10_eps0.1_cmp.yaml}

@@ -16,6 +16,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -622,6 +623,60 @@ void run_plan_case(const ExperimentPlan& plan, const ExperimentCase& c, const Ex
 
 }  // namespace
 
+namespace {
+
+// tables/timing.md and .csv: the wall time each finished cell recorded (timing.json), their sum,
+// and how many cells have no record (finished before cells recorded it) or are not run yet.
+void write_timing_table(const std::vector<ExperimentCell>& cells, const ExperimentOptions& o,
+                        const std::map<std::string, bool>& present, ExperimentReport& report) {
+  std::ostringstream md, csv;
+  md << "### Cell wall times\n\nEach finished cell's wall time (evaluation and writing, with the worker processes it "
+        "ran with), from its folder's timing.json.\n\n| suite | method | planner | perception | scenarios | jobs | "
+        "wall (s) |\n|---|---|---|---|---|---|---|\n";
+  csv << "suite,method,planner,perception,scenarios,jobs,wall_s\n";
+  double total = 0.0;
+  int recorded = 0, unrecorded = 0, not_run = 0;
+  for (const ExperimentCell& c : cells) {
+    const fs::path dir = c.dir(o.out, o.quick);
+    std::string scen = "–", jobs = "–", wall, wall_csv;
+    if (!present.count(c.suite) || !present.at(c.suite)) {
+      wall = "suite absent";
+    } else if (!fs::exists(dir / "results.csv")) {
+      wall = "not run yet";
+      ++not_run;
+    } else if (std::ifstream in(dir / "timing.json"); in) {
+      nlohmann::json j;
+      try {
+        in >> j;
+        const double w = j.at("wall_s").get<double>();
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.1f", w);
+        wall = wall_csv = buf;
+        scen = std::to_string(j.at("scenarios").get<long>());
+        jobs = std::to_string(j.at("jobs").get<int>());
+        total += w;
+        ++recorded;
+      } catch (const std::exception& e) {
+        throw std::runtime_error((dir / "timing.json").string() + ": " + e.what());
+      }
+    } else {
+      wall = "not recorded";
+      ++unrecorded;
+    }
+    md << "| " << c.suite << " | " << c.method << " | " << c.planner << " | " << c.perception << " | " << scen << " | "
+       << jobs << " | " << wall << " |\n";
+    csv << c.suite << ',' << c.method << ',' << c.planner << ',' << c.perception << ',' << (wall_csv.empty() ? "" : scen)
+        << ',' << (wall_csv.empty() ? "" : jobs) << ',' << wall_csv << '\n';
+  }
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "\nRecorded: %d of %zu cells, %.0f s (%.2f h) in all; not recorded: %d; not run yet: %d.\n",
+                recorded, cells.size(), total, total / 3600.0, unrecorded, not_run);
+  md << buf;
+  save_table(o, "timing", md.str(), csv.str(), report);
+}
+
+}  // namespace
+
 ExperimentReport run_experiments(const ExperimentPlan& plan, const ExperimentOptions& o, std::ostream& log) {
   if (o.shard_count < 1 || o.shard_index < 1 || o.shard_index > o.shard_count) {
     throw std::invalid_argument("experiments: shard " + std::to_string(o.shard_index) + "/" +
@@ -677,17 +732,26 @@ ExperimentReport run_experiments(const ExperimentPlan& plan, const ExperimentOpt
     req.jobs = o.jobs;
     req.methods_file = plan.methods_file;
     req.progress = o.progress;
+    const auto t_cell = std::chrono::steady_clock::now();
     EvaluationOutput out = evaluate(req, log);
     // results.csv last: its presence marks the cell finished (write_result_dir writes it first, so
     // the cell is written into a temporary folder and renamed)
     const fs::path tmp = dir.parent_path() / (dir.filename().string() + ".partial");
     fs::remove_all(tmp);
     (void)write_result_dir(tmp, std::move(out.results), std::move(out.steps));
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cell).count();
+    write_file_atomically(tmp / "timing.json", nlohmann::json{{"wall_s", wall_s},
+                                                              {"jobs", o.jobs},
+                                                              {"scenarios", req.scenarios.size()}}
+                                                       .dump(2) +
+                                                   "\n");
     fs::remove_all(dir);
     fs::rename(tmp, dir);
+    log << "experiments: cell " << (i + 1) << "/" << cells.size() << " finished in " << std::lround(wall_s) << " s\n";
     ++report.cells_run;
   }
   for (const auto& t : active.tables) write_table(active, t, o, present, report);
+  write_timing_table(cells, o, present, report);
   if (o.shard_index == 1) {
     if (plan.prediction) write_prediction_table(*plan.prediction, o, scenarios, present, log, report);
     for (const auto& c : plan.cases) run_plan_case(plan, c, o, scenarios, present, log, report);

@@ -120,7 +120,13 @@ TEST(Experiments, QuickRunWritesEveryTableThenResumesAndShardsToTheSameTables) {
   EXPECT_EQ(first.cells_run, 3);
   EXPECT_EQ(first.cells_reused, 0);
   EXPECT_EQ(first.cells_missing, 1);
-  ASSERT_EQ(first.tables.size(), 6U);
+  ASSERT_EQ(first.tables.size(), 8U);  // three tables and the cells' wall times, .md and .csv
+  const std::string timing = read(o.out / "tables-quick/timing.md");
+  EXPECT_NE(timing.find("| gen | cv | sampling | ideal | 3 | 2 | "), std::string::npos) << timing;
+  EXPECT_NE(timing.find("| gen | oracle | sampling | ideal | 3 | 2 | "), std::string::npos) << timing;
+  EXPECT_NE(timing.find("suite absent"), std::string::npos) << timing;
+  EXPECT_NE(timing.find("Recorded: 3 of 4 cells"), std::string::npos) << timing;
+  EXPECT_NE(read(o.out / "tables-quick/timing.csv").find("gen,cv,sampling,noise_0.1,3,2,"), std::string::npos);
   const std::string a = read(o.out / "tables-quick/t_a.md");
   EXPECT_NE(a.find("| CV | sampling | 3 | "), std::string::npos) << a;
   EXPECT_NE(a.find("| Oracle | sampling | 3 | "), std::string::npos) << a;
@@ -139,6 +145,7 @@ TEST(Experiments, QuickRunWritesEveryTableThenResumesAndShardsToTheSameTables) {
   EXPECT_EQ(again.cells_run, 0);
   EXPECT_EQ(again.cells_reused, 3);
   EXPECT_EQ(read(o.out / "tables-quick/t_a.md"), a);
+  EXPECT_EQ(read(o.out / "tables-quick/timing.md"), timing);  // the recorded times, not new ones
 
   // two shards into another folder give the same numbers (suites generated from the same seed)
   sim::ExperimentOptions s = o;
@@ -149,6 +156,7 @@ TEST(Experiments, QuickRunWritesEveryTableThenResumesAndShardsToTheSameTables) {
   EXPECT_EQ(one.cells_run, 2);     // cells 1 and 3 of 4
   EXPECT_EQ(one.cells_missing, 2);  // the other shard's and the absent suite's
   EXPECT_NE(read(s.out / "tables-quick/t_a.md").find("| Oracle | sampling | – | not run yet"), std::string::npos);
+  EXPECT_NE(read(s.out / "tables-quick/timing.md").find("not run yet: 1."), std::string::npos);
   s.shard_index = 2;
   EXPECT_EQ(sim::run_experiments(plan, s, log).cells_run, 1);
   const auto plan_ms_free = [](std::string t) {
