@@ -13,8 +13,8 @@ refiner:
   # Ipopt options file, e.g. third_party_configs/ipopt/ipopt.opt (relative to the working
   # directory); "" = built-in values identical to that file
   ipopt_options_file: ""
-  max_iter: 0                          # Ipopt max_iter; 0 = the options file's (built-in 60)
-  max_cpu_time_s: 0.0                  # Ipopt max_cpu_time [s]; 0 = the options file's (built-in 0.05)
+  max_iter: 0                          # Ipopt max_iter; 0 = the options file's (built-in 40)
+  max_cpu_time_s: 0.0                  # Ipopt max_cpu_time [s]; 0 = the options file's (built-in 0.15)
   weights:                             # cost weights, summed over the planned steps
     speed: 0.1                         # (v_k - v_des)^2 per step [1/(m/s)^2]
     mean_speed: 10.0                   # (mean_k v_k - v_des)^2, the smooth mirror of C_t [1/(m/s)^2]

@@ -50,8 +50,8 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt_application(const RefinerCon
   o->SetStringValue("hessian_approximation", "exact");
   o->SetStringValue("linear_solver", "mumps");
   o->SetStringValue("mu_strategy", "adaptive");
-  o->SetIntegerValue("max_iter", 60);
-  o->SetNumericValue("max_cpu_time", 0.05);
+  o->SetIntegerValue("max_iter", 40);
+  o->SetNumericValue("max_cpu_time", 0.15);
   o->SetNumericValue("tol", 1e-6);
   o->SetNumericValue("constr_viol_tol", 1e-6);
   o->SetNumericValue("acceptable_tol", 1e-4);
@@ -63,7 +63,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt_application(const RefinerCon
   // Initialize() alone would read ./ipopt.opt of the working directory
   const std::string& file = config.ipopt_options_file;
   std::stringstream text;
-  double file_cpu_time = 0.05;
+  double file_cpu_time = 0.15;
   if (!file.empty()) {
     std::ifstream in(file);
     if (!in.good()) throw std::invalid_argument("refiner: cannot read the Ipopt options file '" + file + "'");
@@ -97,7 +97,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt_application(const RefinerCon
 
 namespace {
 // Ipopt 3.11 measures max_cpu_time from the first solve of an application, so it would stop every
-// ReOptimizeTNLP after the first 50 ms in total: the refiner takes the limit out of Ipopt and
+// ReOptimizeTNLP once the first solves had used the limit in total: the refiner takes the limit out of Ipopt and
 // enforces it per solve in the NLP's iteration callback instead.
 double take_time_limit(Ipopt::IpoptApplication& app) {
   double limit = 0.0;
@@ -112,7 +112,7 @@ struct Refiner::Solver {
   // The NLP of the last solve: re-solved with ReOptimizeTNLP and warm_start_same_structure while
   // N is unchanged, which skips MUMPS's symbolic analysis (the structure is fixed by N).
   Ipopt::SmartPtr<RefinerNlp> nlp;
-  double time_limit_s = 0.05;  // per solve, enforced by RefinerNlp's iteration callback
+  double time_limit_s = 0.15;  // per solve, enforced by RefinerNlp's iteration callback
 };
 
 namespace {

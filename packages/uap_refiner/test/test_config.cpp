@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <stdexcept>
 
 namespace uap::refiner {
@@ -42,6 +43,31 @@ TEST(RefinerConfig, ShippedFileHoldsTheDefaults) {
   EXPECT_DOUBLE_EQ(c.risk.cutoff_m, d.risk.cutoff_m);
   EXPECT_DOUBLE_EQ(c.comparison.k_jerk, d.comparison.k_jerk);
   EXPECT_DOUBLE_EQ(c.comparison.k_steering_rate, d.comparison.k_steering_rate);
+}
+
+TEST(RefinerConfig, EveryTrialFileLoadsAndChangesSomeWeight) {
+  // The weight trials (config/trials/) hold only the keys they change: each must still load, and
+  // differ from the defaults somewhere in the weights or the comparison.
+  const std::filesystem::path dir = std::filesystem::path(UAP_REFINER_CONFIG).parent_path() / "trials";
+  const RefinerConfig d;
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    ++files;
+    const RefinerConfig c = load_refiner_config(e.path().string());
+    const RefinerWeights& w = c.weights;
+    const bool differs = w.speed != d.weights.speed || w.mean_speed != d.weights.mean_speed ||
+                         w.heading != d.weights.heading || w.lateral != d.weights.lateral || w.jerk != d.weights.jerk ||
+                         w.steering_rate != d.weights.steering_rate || w.steering_rate_abs != d.weights.steering_rate_abs ||
+                         w.steering_rate_abs_eps != d.weights.steering_rate_abs_eps ||
+                         w.acceleration != d.weights.acceleration || w.curvature != d.weights.curvature ||
+                         w.risk != d.weights.risk || c.comparison.k_jerk != d.comparison.k_jerk ||
+                         c.comparison.k_steering_rate != d.comparison.k_steering_rate;
+    EXPECT_TRUE(differs) << e.path() << " changes no weight";
+    EXPECT_EQ(c.horizon_steps, d.horizon_steps) << e.path();
+    EXPECT_EQ(c.max_iter, d.max_iter) << e.path();
+  }
+  EXPECT_GE(files, 10);
 }
 
 TEST(RefinerConfig, ReadsValuesAndRefusesBadOnes) {

@@ -43,5 +43,6 @@ sampling_planner:
   selection:
     min_passing_tier: collision_check_failed  # worst tier the normal selection may pick (valid | collision_check_failed | off_road)
     emergency_in_primary: false     # let emergency candidates compete by cost with the primary ones
+    lazy_risk: true                 # C_r only for candidates whose other terms can still win (same selection; skipped ones carry NaN)
   output:
     candidates: true                # copy every candidate into PlanResult::candidates

@@ -51,6 +51,7 @@ void visit_fields(Config& c, F&& f) {
   f("cost", "no_goal_speed_mps", c.cost.no_goal_speed_mps);
   f("selection", "min_passing_tier", c.selection.min_passing_tier);
   f("selection", "emergency_in_primary", c.selection.emergency_in_primary);
+  f("selection", "lazy_risk", c.selection.lazy_risk);
   f("output", "candidates", c.output.candidates);
 }
 

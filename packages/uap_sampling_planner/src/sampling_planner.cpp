@@ -137,13 +137,13 @@ void SamplingPlanner::check(const core::PlanningContext& ctx) {
   }
 }
 
-void SamplingPlanner::evaluate_cost(std::size_t i, const core::PlanningContext& ctx, bool with_risk) {
+void SamplingPlanner::evaluate_bound(std::size_t i) {
   if (cost_done_[i] != 0) return;
   cost_done_[i] = 1;
   core::Candidate& c = candidates_[i];
   const CandidateInfo& info = details_.info[i];
   core::CostTerms& t = c.cost;
-  t.risk = with_risk ? ctx.risk->total(c.trajectory) : 0.0;
+  t.risk = 0.0;
   t.boundary = info.off_road_step >= 0
                    ? boundary_harm(c.trajectory.states[static_cast<std::size_t>(info.off_road_step)].v, config_.cost)
                    : 0.0;
@@ -152,18 +152,56 @@ void SamplingPlanner::evaluate_cost(std::size_t i, const core::PlanningContext& 
   total_cost(t, config_.cost);
 }
 
+void SamplingPlanner::evaluate_cost(std::size_t i, const core::PlanningContext& ctx, bool with_risk) {
+  evaluate_bound(i);
+  if (cost_done_[i] == 2) return;
+  cost_done_[i] = 2;
+  if (!with_risk) return;
+  core::CostTerms& t = candidates_[i].cost;
+  t.risk = ctx.risk->total(candidates_[i].trajectory);
+  ++details_.risk_evaluations;
+  // The lazy selection bounds a total from below by its terms without C_r.
+  if (!(t.risk >= 0.0)) {
+    throw std::logic_error("SamplingPlanner: risk model '" + std::string(ctx.risk->name()) + "' returned C_r = " +
+                           std::to_string(t.risk) + " (must be >= 0)");
+  }
+  total_cost(t, config_.cost);
+}
+
 int SamplingPlanner::select(const core::PlanningContext& ctx, bool with_risk, core::PlanResult& result) {
   const std::size_t n_primary = static_cast<std::size_t>(details_.primary_count);
   const std::size_t n = candidates_.size();
+  const bool lazy = with_risk && config_.selection.lazy_risk;
+  // The least total of the tier, the lowest index among equal totals. Lazily: in the order of the
+  // totals without C_r (fl(k_r C_r + x) >= x, as rounding is monotone), until that bound exceeds
+  // the best total; a candidate not reached cannot beat or tie it.
   const auto best_in = [&](std::size_t lo, std::size_t hi, core::CandidateTier tier) {
-    int best = -1;
-    double best_cost = kInf;
+    order_.clear();
     for (std::size_t i = lo; i < hi; ++i) {
       if (candidates_[i].tier != tier) continue;
-      evaluate_cost(i, ctx, with_risk);
-      if (best < 0 || candidates_[i].cost.total < best_cost) {
-        best = static_cast<int>(i);
-        best_cost = candidates_[i].cost.total;
+      if (lazy) evaluate_bound(i);
+      else evaluate_cost(i, ctx, with_risk);
+      order_.push_back(static_cast<int>(i));
+    }
+    if (lazy) {
+      std::sort(order_.begin(), order_.end(), [&](int a, int b) {
+        const double ca = candidates_[static_cast<std::size_t>(a)].cost.total;
+        const double cb = candidates_[static_cast<std::size_t>(b)].cost.total;
+        return ca < cb || (ca == cb && a < b);
+      });
+    }
+    int best = -1;
+    double best_cost = kInf;
+    for (const int i : order_) {
+      const auto u = static_cast<std::size_t>(i);
+      if (lazy) {
+        if (best >= 0 && candidates_[u].cost.total > best_cost) break;
+        evaluate_cost(u, ctx, with_risk);
+      }
+      const double c = candidates_[u].cost.total;
+      if (best < 0 || c < best_cost || (c == best_cost && i < best)) {
+        best = i;
+        best_cost = c;
       }
     }
     return best;
@@ -301,20 +339,33 @@ core::PlanResult SamplingPlanner::plan(const core::PlanningContext& ctx) {
   check(ctx);
   result.timings.checks_ms = ms_since(t_checks);
 
-  // 3. Cost: every feasible candidate (the infeasible only when the fallback needs them).
+  // 3. Cost: every feasible candidate (the infeasible only when the fallback needs them); with
+  // selection.lazy_risk, C_r only where the selection needs it.
   const auto t_cost = Clock::now();
   std::fill(cost_done_.begin(), cost_done_.end(), 0);
+  details_.risk_evaluations = 0;
+  const bool lazy = with_risk && config_.selection.lazy_risk;
   for (std::size_t i = 0; i < candidates_.size(); ++i) {
-    if (candidates_[i].tier != core::CandidateTier::infeasible) {
-      evaluate_cost(i, ctx, with_risk);
-    } else {
+    if (candidates_[i].tier == core::CandidateTier::infeasible) {
       candidates_[i].cost = core::CostTerms{0.0, 0.0, 0.0, details_.info[i].mean_abs_offset_m, kInf};
+    } else if (!lazy) {
+      evaluate_cost(i, ctx, with_risk);
     }
   }
   // 4. Selection (may evaluate the cost of infeasible emergency candidates).
   const int best = select(ctx, with_risk, result);
   result.timings.risk_ms = risk_ms + ms_since(t_cost);
   details_.selected = best;
+  const bool keep = config_.output.candidates && ctx.keep_candidates;
+  if (lazy && keep) {
+    // What the selection did not need: no risk was computed (NaN says so, rather than a bound).
+    for (std::size_t i = 0; i < candidates_.size(); ++i) {
+      if (cost_done_[i] == 2 || candidates_[i].tier == core::CandidateTier::infeasible) continue;
+      evaluate_bound(i);
+      candidates_[i].cost.risk = std::numeric_limits<double>::quiet_NaN();
+      candidates_[i].cost.total = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
 
   if (best >= 0) {
     result.trajectory = candidates_[static_cast<std::size_t>(best)].trajectory;
@@ -323,7 +374,7 @@ core::PlanResult SamplingPlanner::plan(const core::PlanningContext& ctx) {
     result.status = core::PlanStatus::failed;
     result.reason = "no_candidate";
   }
-  if (config_.output.candidates) result.candidates = candidates_;
+  if (keep) result.candidates = candidates_;
   result.timings.total_ms = ms_since(t_start);
   return result;
 }

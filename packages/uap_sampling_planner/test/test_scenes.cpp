@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <iostream>
+#include <numbers>
+#include <random>
 
 namespace uap::planning {
 
@@ -191,7 +193,9 @@ TEST(Planner, ResultCarriesTiersCostsCountsAndTimings) {
   scene.obstacles = {{1, 30.0, 0.0, 0.0, 0.0}};
   scene.goal.s_goal_m = 200.0;
   scene.goal.time_s = {10.0, 20.0};
-  SamplingPlanner planner;
+  SamplingPlannerConfig config;
+  config.selection.lazy_risk = false;  // every candidate's cost, to check them all
+  SamplingPlanner planner(config);
   testing::BumpRisk risk;
   const core::PredictionSet pred = testing::predictions(scene.obstacles, 0.0, 30);
   core::PlanningContext ctx;
@@ -232,6 +236,107 @@ TEST(Planner, ResultCarriesTiersCostsCountsAndTimings) {
   EXPECT_EQ(again.trajectory.states.back().x, plan.trajectory.states.back().x);
   std::cout << "[planner] timings ms: total " << plan.timings.total_ms << " candidates " << plan.timings.candidates_ms
             << " checks " << plan.timings.checks_ms << " cost+select " << plan.timings.risk_ms << "\n";
+}
+
+TEST(Planner, LazyRiskSelectsWhatEvaluatingEveryCandidateSelects) {
+  // Random two-lane scenes with up to four obstacles (stopped, slower, oncoming), the ego at
+  // random speeds and lateral offsets: the lazy selection must pick the same candidate with the
+  // same cost and status as the exhaustive one, with fewer risk evaluations overall.
+  SamplingPlannerConfig exhaustive_config;
+  exhaustive_config.selection.lazy_risk = false;
+  SamplingPlanner exhaustive(exhaustive_config);
+  SamplingPlanner lazy;  // the default
+  ASSERT_TRUE(lazy.config().selection.lazy_risk);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long evaluated_lazy = 0, evaluated_all = 0;
+  int fallbacks = 0, skipped_checked = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Scene scene;
+    scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
+    const int n = static_cast<int>(u(rng) * 5.0);
+    for (int i = 0; i < n; ++i) {
+      const double lane = u(rng) < 0.5 ? 0.0 : 3.5;
+      const double v = u(rng) < 0.3 ? 0.0 : (u(rng) < 0.5 ? -8.0 : 4.0 + 6.0 * u(rng));
+      scene.obstacles.push_back({i + 1, 10.0 + 50.0 * u(rng), lane, v < 0.0 ? std::numbers::pi : 0.0, std::abs(v)});
+    }
+    scene.goal.s_goal_m = 150.0 + 100.0 * u(rng);
+    scene.goal.time_s = {8.0, 16.0};
+    core::State ego = start_state(0.0, 3.0 + 12.0 * u(rng));
+    ego.y = 0.6 * (u(rng) - 0.5);
+    const core::PredictionSet pred = testing::predictions(scene.obstacles, 0.0, 30);
+    testing::BumpRisk risk;
+    core::PlanningContext ctx;
+    ctx.ego = ego;
+    ctx.reference = &scene.reference;
+    ctx.drivable = &scene.drivable;
+    ctx.predictions = &pred;
+    ctx.risk = &risk;
+    ctx.goal = scene.goal;
+    const core::PlanResult a = exhaustive.plan(ctx);
+    const core::PlanResult b = lazy.plan(ctx);
+    const SamplingPlanDetails& da = exhaustive.last_details();
+    const SamplingPlanDetails& db = lazy.last_details();
+    ASSERT_EQ(db.selected, da.selected) << "trial " << trial;
+    EXPECT_EQ(b.status, a.status) << "trial " << trial;
+    EXPECT_EQ(b.reason, a.reason) << "trial " << trial;
+    ASSERT_EQ(b.trajectory.states.size(), a.trajectory.states.size());
+    EXPECT_EQ(b.trajectory.states.back().x, a.trajectory.states.back().x) << "trial " << trial;
+    EXPECT_EQ(b.trajectory.states.back().y, a.trajectory.states.back().y) << "trial " << trial;
+    if (da.selected >= 0) {
+      const auto i = static_cast<std::size_t>(da.selected);
+      EXPECT_EQ(b.candidates[i].cost.total, a.candidates[i].cost.total) << "trial " << trial;
+      EXPECT_EQ(b.candidates[i].cost.risk, a.candidates[i].cost.risk) << "trial " << trial;
+    }
+    fallbacks += a.status != core::PlanStatus::ok ? 1 : 0;
+    evaluated_lazy += db.risk_evaluations;
+    evaluated_all += da.risk_evaluations;
+    // What the lazy planner skipped says so, and its other terms are those of the exhaustive one.
+    for (std::size_t i = 0; i < b.candidates.size(); ++i) {
+      if (b.candidates[i].tier == core::CandidateTier::infeasible || !std::isnan(b.candidates[i].cost.total)) continue;
+      EXPECT_TRUE(std::isnan(b.candidates[i].cost.risk));
+      EXPECT_EQ(b.candidates[i].cost.target, a.candidates[i].cost.target);
+      EXPECT_EQ(b.candidates[i].cost.global_path, a.candidates[i].cost.global_path);
+      const core::Candidate& chosen = a.candidates[static_cast<std::size_t>(da.selected)];
+      if (a.candidates[i].tier == chosen.tier && a.candidates[i].emergency == chosen.emergency) {
+        EXPECT_GE(a.candidates[i].cost.total, chosen.cost.total) << "trial " << trial << ", candidate " << i;
+      }
+      ++skipped_checked;
+    }
+  }
+  EXPECT_GT(skipped_checked, 0);
+  EXPECT_LT(evaluated_lazy, evaluated_all / 2);
+  std::cout << "[lazy risk] risk evaluations " << evaluated_lazy << " of " << evaluated_all << ", " << fallbacks
+            << " of 60 scenes without a valid candidate\n";
+}
+
+TEST(Planner, CandidatesAreCopiedOnlyWhenTheContextWantsThem) {
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
+  scene.obstacles = {{1, 30.0, 0.0, 0.0, 0.0}};
+  scene.goal.s_goal_m = 200.0;
+  scene.goal.time_s = {10.0, 20.0};
+  SamplingPlanner planner;
+  testing::BumpRisk risk;
+  const core::PredictionSet pred = testing::predictions(scene.obstacles, 0.0, 30);
+  core::PlanningContext ctx;
+  ctx.ego = start_state(0.0, 12.0);
+  ctx.reference = &scene.reference;
+  ctx.drivable = &scene.drivable;
+  ctx.predictions = &pred;
+  ctx.risk = &risk;
+  ctx.goal = scene.goal;
+  const core::PlanResult with = planner.plan(ctx);
+  ctx.keep_candidates = false;
+  const core::PlanResult without = planner.plan(ctx);
+  EXPECT_EQ(with.candidates.size(), 241u);
+  EXPECT_TRUE(without.candidates.empty());
+  EXPECT_EQ(without.status, with.status);
+  ASSERT_EQ(without.trajectory.states.size(), with.trajectory.states.size());
+  for (std::size_t k = 0; k < with.trajectory.states.size(); ++k) {
+    EXPECT_EQ(without.trajectory.states[k].x, with.trajectory.states[k].x);
+    EXPECT_EQ(without.trajectory.states[k].y, with.trajectory.states[k].y);
+  }
 }
 
 TEST(Planner, NoRiskModelAndNoDrivableAreaStillPlan) {

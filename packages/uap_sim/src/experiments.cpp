@@ -621,10 +621,6 @@ void run_plan_case(const ExperimentPlan& plan, const ExperimentCase& c, const Ex
   report.cases.push_back(dir);
 }
 
-}  // namespace
-
-namespace {
-
 // tables/timing.md and .csv: the wall time each finished cell recorded (timing.json), their sum,
 // and how many cells have no record (finished before cells recorded it) or are not run yet.
 void write_timing_table(const std::vector<ExperimentCell>& cells, const ExperimentOptions& o,

@@ -268,6 +268,8 @@ SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predict
     ctx.predictions = &predictions;
     ctx.risk = risk;
     ctx.goal = fx_->goal;
+    const bool record = config_.record_plans_every > 0 && (k - first_step_) % config_.record_plans_every == 0;
+    ctx.keep_candidates = record || static_cast<bool>(observer);
     const core::PlanResult plan = planner.plan(ctx);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
     (void)empty_predictions;
@@ -285,7 +287,7 @@ SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predict
       const core::PredictionSet truth = ground_truth->futures(ego.t_s, config_.horizon_steps, dt);
       rec.risk_ground_truth = ground_truth->model->evaluate(plan.trajectory, config_.vehicle, truth).total;
     }
-    if (config_.record_plans_every > 0 && (k - first_step_) % config_.record_plans_every == 0) {
+    if (record) {
       rec.snapshot = std::make_shared<const StepSnapshot>(StepSnapshot{predictions, plan});
     }
     res.plan_ms.push_back(ms);

@@ -147,6 +147,39 @@ TEST(ClosedLoop, RearEndCollisionNamesTheObstacleAndStep) {
   EXPECT_EQ(r.outcome_step, 46);
 }
 
+TEST(ClosedLoop, CandidatesAreAskedForOnlyOnTheRecordedSteps) {
+  // Candidates are only drawn: the loop asks for them on the steps it snapshots (and when an
+  // observer sees every plan), so planners may skip the copy elsewhere.
+  struct Probe : sim::testing::ConstantVelocityPlanner {
+    std::vector<bool> keep;
+    core::PlanResult plan(const core::PlanningContext& c) override {
+      keep.push_back(c.keep_candidates);
+      return ConstantVelocityPlanner::plan(c);
+    }
+  };
+  auto sc = sim::testing::straight_road(2, 300.0, {}, 200, 10.0, 1.75, 10.0, 40, 80, 250.0, 1.75);
+  sim::SimulationConfig config;
+  config.record_plans_every = 3;
+  sim::ClosedLoop loop(sc, 9000, config);
+  Probe p;
+  const auto r = loop.run(p, nullptr, nullptr, {});
+  ASSERT_GT(p.keep.size(), 10u);
+  int recorded = 0;
+  for (std::size_t i = 0; i < p.keep.size(); ++i) {
+    EXPECT_EQ(p.keep[i], i % 3 == 0) << "planned step " << i;
+    const bool snap = r.steps[i].snapshot != nullptr;
+    EXPECT_EQ(snap, i % 3 == 0) << "planned step " << i;
+    recorded += snap ? 1 : 0;
+  }
+  EXPECT_GT(recorded, 3);
+  Probe watched;
+  sim::ClosedLoop plain(sc, 9000);
+  (void)plain.run(watched, nullptr, nullptr, {}, [](const sim::StepRecord&, const std::vector<core::ObservedObstacle>&,
+                                                    const core::PlanResult*) {});
+  ASSERT_FALSE(watched.keep.empty());
+  for (const bool k : watched.keep) EXPECT_TRUE(k);
+}
+
 TEST(ClosedLoop, UnknownPlanningProblemIsAnError) {
   auto sc = sim::testing::straight_road(1, 100.0, {}, 0, 10.0, 1.75, 0.0, 10, 20, 50.0, 1.75);
   EXPECT_THROW(sim::ClosedLoop(sc, 1), std::invalid_argument);

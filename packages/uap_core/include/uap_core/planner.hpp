@@ -41,6 +41,9 @@ struct PlanningContext {
   const PredictionSet* predictions = nullptr;
   RiskModel* risk = nullptr;  ///< the planner prepare()s it once per cycle
   PlanningGoal goal;
+  /// Whether PlanResult::candidates is wanted (it is only drawn); false lets a planner skip the
+  /// copy, which the closed loop does on the steps it does not record.
+  bool keep_candidates = true;
 };
 
 enum class PlanStatus { ok, fallback, emergency, failed };

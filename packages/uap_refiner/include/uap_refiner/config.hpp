@@ -63,8 +63,8 @@ struct RefinerConfig {
   /// Ipopt options file (third_party_configs/ipopt/ipopt.opt); empty = built-in defaults that
   /// match that file. A relative path is taken relative to the working directory.
   std::string ipopt_options_file;
-  int max_iter = 0;                  ///< Ipopt max_iter; 0 = the options file's (or built-in 60)
-  double max_cpu_time_s = 0.0;       ///< Ipopt max_cpu_time [s]; 0 = the options file's (or built-in 0.05)
+  int max_iter = 0;                  ///< Ipopt max_iter; 0 = the options file's (or built-in 40)
+  double max_cpu_time_s = 0.0;       ///< Ipopt max_cpu_time [s]; 0 = the options file's (or built-in 0.15)
 };
 
 /// Reads the keys present in `node` over the defaults; throws std::invalid_argument naming the key

@@ -68,6 +68,11 @@ struct SelectionConfig {
   /// below it the least-risk emergency candidate is taken (status emergency).
   core::CandidateTier min_passing_tier = core::CandidateTier::collision_check_failed;
   bool emergency_in_primary = false;  ///< let the emergency candidates compete in the normal selection
+  /// Evaluate C_r only for candidates that can still win: within the tier being selected, in the
+  /// order of their cost without C_r (a lower bound, as k_r C_r >= 0), stopping once that bound
+  /// exceeds the best total found. Selects exactly what evaluating every candidate selects; the
+  /// candidates it skips carry NaN as risk and total in PlanResult::candidates.
+  bool lazy_risk = true;
 };
 
 struct OutputConfig {

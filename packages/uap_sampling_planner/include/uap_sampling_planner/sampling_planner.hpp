@@ -22,6 +22,7 @@ struct SamplingPlanDetails {
   int primary_count = 0;                ///< candidates [0, primary_count) are primary, the rest emergency
   double desired_speed_mps = 0.0;       ///< the speed C_t compares against
   bool low_speed = false;               ///< the lateral profiles were planned over s
+  int risk_evaluations = 0;             ///< candidates whose C_r was computed (fewer with selection.lazy_risk)
 };
 
 class SamplingPlanner final : public core::TrajectoryPlanner {
@@ -54,6 +55,8 @@ class SamplingPlanner final : public core::TrajectoryPlanner {
  private:
   void check(const core::PlanningContext& context);
   void check_road_boundary(const core::PlanningContext& context);
+  /// The cost terms without C_r (risk 0): a lower bound of the total.
+  void evaluate_bound(std::size_t i);
   void evaluate_cost(std::size_t i, const core::PlanningContext& context, bool with_risk);
   [[nodiscard]] int select(const core::PlanningContext& context, bool with_risk, core::PlanResult& result);
 
@@ -61,7 +64,8 @@ class SamplingPlanner final : public core::TrajectoryPlanner {
   CandidateGenerator generator_;
   std::vector<core::Candidate> candidates_;  // reused across cycles
   SamplingPlanDetails details_;
-  std::vector<char> cost_done_;
+  std::vector<char> cost_done_;       // 0: nothing, 1: terms without C_r, 2: all terms
+  std::vector<int> order_;            // scratch of the selection
   std::vector<core::Vec2> headings_;  // unit heading of every candidate state (road-boundary check)
   std::vector<int> family_;           // scratch of the road-boundary check
   std::vector<int> off_road_;         // first off-road step per candidate
