@@ -38,6 +38,30 @@ core::State start_state(double x, double v) {
   return s;
 }
 
+/// The context of one cycle of `scene` with the ego at `ego`.
+core::PlanningContext context_of(const Scene& scene, const core::PredictionSet& pred, core::RiskModel& risk,
+                                 const core::State& ego) {
+  core::PlanningContext ctx;
+  ctx.ego = ego;
+  ctx.vehicle = scene.vehicle;
+  ctx.reference = &scene.reference;
+  ctx.drivable = &scene.drivable;
+  ctx.predictions = &pred;
+  ctx.risk = &risk;
+  ctx.goal = scene.goal;
+  return ctx;
+}
+
+/// Two lanes, a car stopped 30 m ahead in the ego's lane, a goal 200 m on in [10, 20] s.
+Scene stopped_car_scene() {
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
+  scene.obstacles = {{1, 30.0, 0.0, 0.0, 0.0}};
+  scene.goal.s_goal_m = 200.0;
+  scene.goal.time_s = {10.0, 20.0};
+  return scene;
+}
+
 /// Closed loop: plan, execute states[1], repeat; stops early when `stop(state)` holds.
 template <class Stop>
 LoopRun simulate(SamplingPlanner& planner, const Scene& scene, core::State ego, int steps, Stop stop) {
@@ -46,15 +70,7 @@ LoopRun simulate(SamplingPlanner& planner, const Scene& scene, core::State ego, 
   run.executed.push_back(ego);
   for (int k = 0; k < steps && !stop(ego); ++k) {
     const core::PredictionSet pred = testing::predictions(scene.obstacles, ego.t_s, planner.config().horizon_steps());
-    core::PlanningContext ctx;
-    ctx.ego = ego;
-    ctx.vehicle = scene.vehicle;
-    ctx.reference = &scene.reference;
-    ctx.drivable = &scene.drivable;
-    ctx.predictions = &pred;
-    ctx.risk = &risk;
-    ctx.goal = scene.goal;
-    const core::PlanResult plan = planner.plan(ctx);
+    const core::PlanResult plan = planner.plan(context_of(scene, pred, risk, ego));
     EXPECT_EQ(plan.trajectory.states.size(), 31u);
     EXPECT_EQ(plan.candidates.size(), 241u);
     run.status.push_back(plan.status);
@@ -188,23 +204,13 @@ TEST(Scenes, RoadNarrowerThanTheCarGivesAnEmergencyTrajectory) {
 }
 
 TEST(Planner, ResultCarriesTiersCostsCountsAndTimings) {
-  Scene scene;
-  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
-  scene.obstacles = {{1, 30.0, 0.0, 0.0, 0.0}};
-  scene.goal.s_goal_m = 200.0;
-  scene.goal.time_s = {10.0, 20.0};
+  const Scene scene = stopped_car_scene();
   SamplingPlannerConfig config;
   config.selection.lazy_risk = false;  // every candidate's cost, to check them all
   SamplingPlanner planner(config);
   testing::BumpRisk risk;
   const core::PredictionSet pred = testing::predictions(scene.obstacles, 0.0, 30);
-  core::PlanningContext ctx;
-  ctx.ego = start_state(0.0, 12.0);
-  ctx.reference = &scene.reference;
-  ctx.drivable = &scene.drivable;
-  ctx.predictions = &pred;
-  ctx.risk = &risk;
-  ctx.goal = scene.goal;
+  const core::PlanningContext ctx = context_of(scene, pred, risk, start_state(0.0, 12.0));
   const core::PlanResult plan = planner.plan(ctx);
   const SamplingPlanDetails& det = planner.last_details();
   ASSERT_EQ(plan.candidates.size(), 241u);
@@ -266,13 +272,7 @@ TEST(Planner, LazyRiskSelectsWhatEvaluatingEveryCandidateSelects) {
     ego.y = 0.6 * (u(rng) - 0.5);
     const core::PredictionSet pred = testing::predictions(scene.obstacles, 0.0, 30);
     testing::BumpRisk risk;
-    core::PlanningContext ctx;
-    ctx.ego = ego;
-    ctx.reference = &scene.reference;
-    ctx.drivable = &scene.drivable;
-    ctx.predictions = &pred;
-    ctx.risk = &risk;
-    ctx.goal = scene.goal;
+    const core::PlanningContext ctx = context_of(scene, pred, risk, ego);
     const core::PlanResult a = exhaustive.plan(ctx);
     const core::PlanResult b = lazy.plan(ctx);
     const SamplingPlanDetails& da = exhaustive.last_details();
@@ -311,21 +311,11 @@ TEST(Planner, LazyRiskSelectsWhatEvaluatingEveryCandidateSelects) {
 }
 
 TEST(Planner, CandidatesAreCopiedOnlyWhenTheContextWantsThem) {
-  Scene scene;
-  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
-  scene.obstacles = {{1, 30.0, 0.0, 0.0, 0.0}};
-  scene.goal.s_goal_m = 200.0;
-  scene.goal.time_s = {10.0, 20.0};
+  const Scene scene = stopped_car_scene();
   SamplingPlanner planner;
   testing::BumpRisk risk;
   const core::PredictionSet pred = testing::predictions(scene.obstacles, 0.0, 30);
-  core::PlanningContext ctx;
-  ctx.ego = start_state(0.0, 12.0);
-  ctx.reference = &scene.reference;
-  ctx.drivable = &scene.drivable;
-  ctx.predictions = &pred;
-  ctx.risk = &risk;
-  ctx.goal = scene.goal;
+  core::PlanningContext ctx = context_of(scene, pred, risk, start_state(0.0, 12.0));
   const core::PlanResult with = planner.plan(ctx);
   ctx.keep_candidates = false;
   const core::PlanResult without = planner.plan(ctx);
