@@ -243,6 +243,12 @@ int SamplingPlanner::select(const core::PlanningContext& ctx, bool with_risk, co
     }
   }
   result.status = core::PlanStatus::emergency;
+  if (best >= 0 && candidates_[static_cast<std::size_t>(best)].tier == core::CandidateTier::infeasible) {
+    // An infeasible candidate is not a motion: past its first infeasible step it holds the last
+    // state (position fixed, speed kept). plan() brakes along the heading instead.
+    result.reason = "no_feasible_candidate: braking";
+    return -1;
+  }
   result.reason = "no_candidate_passed";
   return best;
 }
@@ -371,8 +377,10 @@ core::PlanResult SamplingPlanner::plan(const core::PlanningContext& ctx) {
     result.trajectory = candidates_[static_cast<std::size_t>(best)].trajectory;
   } else {
     result.trajectory = braking_in_place(ctx.ego, ctx.vehicle, steps, config_.sampling.dt_s);
-    result.status = core::PlanStatus::failed;
-    result.reason = "no_candidate";
+    if (result.reason.empty()) {
+      result.status = core::PlanStatus::failed;
+      result.reason = "no_candidate";
+    }
   }
   if (keep) result.candidates = candidates_;
   result.timings.total_ms = ms_since(t_start);

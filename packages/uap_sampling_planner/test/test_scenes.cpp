@@ -329,6 +329,39 @@ TEST(Planner, CandidatesAreCopiedOnlyWhenTheContextWantsThem) {
   }
 }
 
+TEST(Planner, NoFeasibleCandidateBrakesAlongTheHeadingInsteadOfHoldingAStateInPlace) {
+  // An ego state no candidate can leave within the limits (here: far beyond the maximum
+  // acceleration, as after a state the lattice never plans). An infeasible candidate holds its
+  // last state from its first infeasible step on (position fixed, speed kept), which is no
+  // motion: the planner brakes along the heading instead.
+  const Scene scene = stopped_car_scene();
+  SamplingPlanner planner;
+  testing::BumpRisk risk;
+  const core::PredictionSet pred = testing::predictions(scene.obstacles, 0.0, 30);
+  core::State ego = start_state(0.0, 10.0);
+  ego.a = 40.0;
+  ego.curvature = 0.5;
+  const core::PlanResult plan = planner.plan(context_of(scene, pred, risk, ego));
+  for (const auto& c : plan.candidates) ASSERT_EQ(c.tier, core::CandidateTier::infeasible);
+  EXPECT_EQ(plan.status, core::PlanStatus::emergency);
+  EXPECT_EQ(plan.reason, "no_feasible_candidate: braking");
+  EXPECT_EQ(planner.last_details().selected, -1);
+  const auto& st = plan.trajectory.states;
+  ASSERT_EQ(st.size(), 31u);
+  for (std::size_t k = 1; k < st.size(); ++k) {
+    // every step moves by what its speeds say: no state held in place with a speed
+    const double ds = std::hypot(st[k].x - st[k - 1].x, st[k].y - st[k - 1].y);
+    const double trapezoid = 0.5 * (st[k].v + st[k - 1].v) * 0.1;
+    if (st[k].v > 0.0) {
+      EXPECT_NEAR(ds, trapezoid, 1e-6) << "step " << k;
+    } else {
+      EXPECT_LE(ds, trapezoid + 1e-9) << "step " << k;  // stops within the step
+    }
+    EXPECT_LE(st[k].v, st[k - 1].v);
+  }
+  EXPECT_GT(st[1].x, st[0].x);
+}
+
 TEST(Planner, NoRiskModelAndNoDrivableAreaStillPlan) {
   Scene scene;
   SamplingPlanner planner;
