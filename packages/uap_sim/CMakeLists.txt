@@ -43,6 +43,7 @@ add_library(uap_sim
   src/run_log.cpp
   src/experiments.cpp
   src/cases.cpp
+  src/prediction_memo.cpp
 )
 add_library(uap_sim::uap_sim ALIAS uap_sim)
 target_compile_options(uap_sim PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

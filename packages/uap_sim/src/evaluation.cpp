@@ -160,7 +160,7 @@ struct Skipped : std::runtime_error {
 
 ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, const std::string& planner,
                             const PerceptionConfig& perception, std::vector<StepTime>* steps, SimulationResult* full,
-                            const StepObserver& observer, int record_plans_every) {
+                            const StepObserver& observer, int record_plans_every, PredictionMemo* memo) {
   ScenarioResult r;
   r.file = file.filename().string();
   r.scenario = file.stem().string();
@@ -174,6 +174,9 @@ ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, cons
     const scenario::PlanningProblem& pp = sc.planning_problems.front();
     MethodContext ctx{&sc, file, pp.id};
     MethodInstance inst = instantiate(method, ctx, planner);
+    if (memo != nullptr && inst.predictor != nullptr) {
+      inst.predictor = std::make_unique<MemoizedPredictor>(std::move(inst.predictor), predictor_identity(method), *memo);
+    }
     SimulationConfig config;
     config.record_plans_every = record_plans_every;
     ClosedLoop loop(sc, pp.id, config);
@@ -232,16 +235,29 @@ namespace {
 
 struct Task {
   std::size_t scenario;
-  std::size_t method;
+  std::size_t run;
 };
+
+/// Every run of scenario s, for s = first, first + stride, ...: one worker's share.
+std::vector<std::size_t> worker_tasks(const std::vector<Task>& tasks, std::size_t first, std::size_t stride) {
+  std::vector<std::size_t> mine;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    if (tasks[i].scenario % stride == first) mine.push_back(i);
+  }
+  return mine;
+}
 
 }  // namespace
 
 EvaluationOutput evaluate(const EvaluationRequest& req, std::ostream& progress_out) {
   const fs::path methods_file = req.methods_file.empty() ? MethodRegistry::default_file() : req.methods_file;
   const MethodRegistry registry = MethodRegistry::load(methods_file);
+  std::vector<EvaluationRun> runs = req.runs;
+  if (runs.empty()) {
+    for (const auto& m : req.methods) runs.push_back({m, req.planner});
+  }
   std::vector<MethodSpec> methods;
-  for (const auto& m : req.methods) methods.push_back(registry.spec(m));
+  for (const auto& r : runs) methods.push_back(registry.spec(r.method));
   if (methods.empty()) throw std::invalid_argument("evaluate: no method given");
   const PerceptionConfig perception = perception_preset(req.perception);
 
@@ -253,13 +269,25 @@ EvaluationOutput evaluate(const EvaluationRequest& req, std::ostream& progress_o
   ProgressBar bar(req.progress ? &progress_out : nullptr, total, "evaluate");
   auto show = [&](int done) { bar.update(done); };
 
+  // One worker's share: whole scenarios, every run of a scenario in turn with one memo.
+  PredictionMemo memo;
+  std::size_t memo_scenario = tasks.empty() ? 0 : tasks.front().scenario;
+  const auto run_task = [&](std::size_t i, std::vector<ScenarioResult>& results, std::vector<StepTime>& steps) {
+    const Task& t = tasks[i];
+    if (t.scenario != memo_scenario) {
+      memo.clear();
+      memo_scenario = t.scenario;
+    }
+    results.push_back(evaluate_one(req.scenarios[t.scenario], methods[t.run], runs[t.run].planner, perception, &steps,
+                                   nullptr, {}, 0, req.share_predictions ? &memo : nullptr));
+  };
+
   EvaluationOutput out;
-  const int jobs = std::max(1, std::min(req.jobs, total));
+  const int jobs = std::max(1, std::min(req.jobs, static_cast<int>(req.scenarios.size())));
   if (jobs == 1) {
     show(0);
     for (int i = 0; i < total; ++i) {
-      const Task& t = tasks[static_cast<std::size_t>(i)];
-      out.results.push_back(evaluate_one(req.scenarios[t.scenario], methods[t.method], req.planner, perception, &out.steps));
+      run_task(static_cast<std::size_t>(i), out.results, out.steps);
       show(i + 1);
     }
   } else {
@@ -281,9 +309,8 @@ EvaluationOutput evaluate(const EvaluationRequest& req, std::ostream& progress_o
         try {
           std::vector<ScenarioResult> res;
           std::vector<StepTime> st;
-          for (int i = j; i < total; i += jobs) {
-            const Task& t = tasks[static_cast<std::size_t>(i)];
-            res.push_back(evaluate_one(req.scenarios[t.scenario], methods[t.method], req.planner, perception, &st));
+          for (const std::size_t i : worker_tasks(tasks, static_cast<std::size_t>(j), static_cast<std::size_t>(jobs))) {
+            run_task(i, res, st);
             const char b = 1;
             if (::write(pipefd[1], &b, 1) != 1) rc = 3;
           }

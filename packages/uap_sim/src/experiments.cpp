@@ -7,6 +7,7 @@
 #include "uap_sim/generator.hpp"
 #include "uap_sim/methods.hpp"
 #include "uap_sim/perception.hpp"
+#include "uap_sim/prediction_memo.hpp"
 #include "uap_sim/cases.hpp"
 #include "uap_prediction/constant_velocity.hpp"
 #include "uap_prediction/metrics.hpp"
@@ -673,6 +674,30 @@ void write_timing_table(const std::vector<ExperimentCell>& cells, const Experime
 
 }  // namespace
 
+std::vector<std::vector<std::size_t>> experiment_groups(const ExperimentPlan& plan, const std::vector<ExperimentCell>& cells) {
+  const MethodRegistry registry =
+      MethodRegistry::load(plan.methods_file.empty() ? MethodRegistry::default_file() : plan.methods_file);
+  std::vector<std::vector<std::size_t>> groups;
+  std::map<std::string, std::size_t> open;  // group key -> index of its newest group
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const ExperimentCell& c = cells[i];
+    const std::string identity = predictor_identity(registry.spec(c.method));
+    if (identity.empty()) {
+      groups.push_back({i});
+      continue;
+    }
+    const std::string key = c.suite + '\n' + c.perception + '\n' + identity;
+    const auto it = open.find(key);
+    if (it != open.end() && groups[it->second].size() < kMaxExperimentGroup) {
+      groups[it->second].push_back(i);
+    } else {
+      open[key] = groups.size();
+      groups.push_back({i});
+    }
+  }
+  return groups;
+}
+
 ExperimentReport run_experiments(const ExperimentPlan& plan, const ExperimentOptions& o, std::ostream& log) {
   if (o.shard_count < 1 || o.shard_index < 1 || o.shard_index > o.shard_count) {
     throw std::invalid_argument("experiments: shard " + std::to_string(o.shard_index) + "/" +
@@ -706,45 +731,80 @@ ExperimentReport run_experiments(const ExperimentPlan& plan, const ExperimentOpt
   }
   const std::vector<ExperimentCell> cells = experiment_cells(active);
   report.cells_total = static_cast<int>(cells.size());
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    const ExperimentCell& c = cells[i];
-    const fs::path dir = c.dir(o.out, o.quick);
-    if (fs::exists(dir / "results.csv")) {
-      ++report.cells_reused;
-      continue;
+  const std::vector<std::vector<std::size_t>> groups = experiment_groups(active, cells);
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    std::vector<std::size_t> todo;
+    for (const std::size_t i : groups[g]) {
+      if (fs::exists(cells[i].dir(o.out, o.quick) / "results.csv")) {
+        ++report.cells_reused;
+      } else if (o.tables_only || static_cast<int>(g % static_cast<std::size_t>(o.shard_count)) != o.shard_index - 1 ||
+                 !present[cells[i].suite]) {
+        ++report.cells_missing;
+      } else {
+        todo.push_back(i);
+      }
     }
-    if (o.tables_only || static_cast<int>(i % static_cast<std::size_t>(o.shard_count)) != o.shard_index - 1 ||
-        !present[c.suite]) {
-      ++report.cells_missing;
-      continue;
-    }
-    log << "experiments: cell " << (i + 1) << "/" << cells.size() << ": " << c.suite << " · " << c.method << " · "
-        << c.planner << " · " << c.perception << " (" << scenarios[c.suite].size() << " scenarios)\n";
+    if (todo.empty()) continue;
+    const ExperimentCell& first = cells[todo.front()];
+    log << "experiments: group " << (g + 1) << "/" << groups.size() << ": " << first.suite << " · " << first.perception
+        << " (" << scenarios[first.suite].size() << " scenarios), cells";
+    for (const std::size_t i : todo) log << ' ' << (i + 1) << " (" << cells[i].method << " · " << cells[i].planner << ")";
+    log << " of " << cells.size() << "\n";
     EvaluationRequest req;
-    req.scenarios = scenarios[c.suite];
-    req.methods = {c.method};
-    req.planner = c.planner;
-    req.perception = c.perception;
+    req.scenarios = scenarios[first.suite];
+    for (const std::size_t i : todo) req.runs.push_back({cells[i].method, cells[i].planner});
+    req.perception = first.perception;
     req.jobs = o.jobs;
     req.methods_file = plan.methods_file;
     req.progress = o.progress;
-    const auto t_cell = std::chrono::steady_clock::now();
+    const auto t_group = std::chrono::steady_clock::now();
     EvaluationOutput out = evaluate(req, log);
-    // results.csv last: its presence marks the cell finished (write_result_dir writes it first, so
-    // the cell is written into a temporary folder and renamed)
-    const fs::path tmp = dir.parent_path() / (dir.filename().string() + ".partial");
-    fs::remove_all(tmp);
-    (void)write_result_dir(tmp, std::move(out.results), std::move(out.steps));
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cell).count();
-    write_file_atomically(tmp / "timing.json", nlohmann::json{{"wall_s", wall_s},
-                                                              {"jobs", o.jobs},
-                                                              {"scenarios", req.scenarios.size()}}
-                                                       .dump(2) +
-                                                   "\n");
-    fs::remove_all(dir);
-    fs::rename(tmp, dir);
-    log << "experiments: cell " << (i + 1) << "/" << cells.size() << " finished in " << std::lround(wall_s) << " s\n";
-    ++report.cells_run;
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_group).count();
+    // The group's wall time apportioned to its cells by their summed planning cycles (which charge
+    // a shared prediction to every cell that uses it), so the cells' times add up to the group's.
+    std::vector<double> cycle_s(todo.size(), 0.0);
+    for (const auto& r : out.results) {
+      for (std::size_t k = 0; k < todo.size(); ++k) {
+        if (r.method == cells[todo[k]].method && r.planner == cells[todo[k]].planner) {
+          cycle_s[k] += r.plan_ms_mean * r.steps / 1000.0;
+        }
+      }
+    }
+    double cycle_total = 0.0;
+    for (const double c : cycle_s) cycle_total += c;
+    for (std::size_t k = 0; k < todo.size(); ++k) {
+      const ExperimentCell& c = cells[todo[k]];
+      std::vector<ScenarioResult> results;
+      for (const auto& r : out.results) {
+        if (r.method == c.method && r.planner == c.planner) results.push_back(r);
+      }
+      std::vector<StepTime> steps;
+      for (const auto& st : out.steps) {
+        if (st.method == c.method && st.planner == c.planner) steps.push_back(st);
+      }
+      const double share = cycle_total > 0.0 ? cycle_s[k] / cycle_total : 1.0 / static_cast<double>(todo.size());
+      nlohmann::json timing{{"wall_s", wall_s * share}, {"jobs", o.jobs}, {"scenarios", req.scenarios.size()}};
+      if (todo.size() > 1) {
+        nlohmann::json with = nlohmann::json::array();
+        for (const std::size_t i : todo) {
+          if (i != todo[k]) with.push_back(cells[i].method + " · " + cells[i].planner);
+        }
+        timing["group_wall_s"] = wall_s;
+        timing["shared_with"] = with;
+      }
+      // results.csv last: its presence marks the cell finished (write_result_dir writes it first, so
+      // the cell is written into a temporary folder and renamed)
+      const fs::path dir = c.dir(o.out, o.quick);
+      const fs::path tmp = dir.parent_path() / (dir.filename().string() + ".partial");
+      fs::remove_all(tmp);
+      (void)write_result_dir(tmp, std::move(results), std::move(steps));
+      write_file_atomically(tmp / "timing.json", timing.dump(2) + "\n");
+      fs::remove_all(dir);
+      fs::rename(tmp, dir);
+      ++report.cells_run;
+    }
+    log << "experiments: group " << (g + 1) << "/" << groups.size() << " finished in " << std::lround(wall_s) << " s ("
+        << todo.size() << " cells)\n";
   }
   for (const auto& t : active.tables) write_table(active, t, o, present, report);
   write_timing_table(cells, o, present, report);

@@ -6,11 +6,13 @@
 #include "uap_core/occupancy.hpp"
 #include "uap_scenario/goal.hpp"
 #include "uap_scenario/routing.hpp"
+#include "uap_sim/prediction_memo.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <variant>
 
@@ -208,6 +210,7 @@ SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predict
   Perception perception(perception_config);
   core::State ego = initial_ego_state(*scenario_, *problem_);
   const core::PredictionSet empty_predictions;
+  const auto* memo = dynamic_cast<const MemoizedPredictor*>(predictor);
   double speed_sum = 0.0;
   int speed_n = 0;
   for (int k = first_step_;; ++k) {
@@ -254,8 +257,17 @@ SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predict
     const auto t_start = std::chrono::steady_clock::now();
     const std::vector<core::ObservedObstacle> observed = perception.observe(k, ego, world_at(k));
     core::PredictionSet predictions;
+    // A prediction taken from a memo shared with other runs is charged what computing it cost.
+    double reuse_correction_ms = 0.0;
     if (predictor != nullptr) {
+      const auto t_predict = std::chrono::steady_clock::now();
       predictions = predictor->predict(observed, ego.t_s, config_.horizon_steps, dt);
+      if (memo != nullptr) {
+        if (const std::optional<double> reused = memo->last_reused_ms()) {
+          reuse_correction_ms =
+              *reused - std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_predict).count();
+        }
+      }
     } else {
       predictions.t0_s = ego.t_s;
       predictions.dt_s = dt;
@@ -271,7 +283,8 @@ SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predict
     const bool record = config_.record_plans_every > 0 && (k - first_step_) % config_.record_plans_every == 0;
     ctx.keep_candidates = record || static_cast<bool>(observer);
     const core::PlanResult plan = planner.plan(ctx);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count() + reuse_correction_ms;
     (void)empty_predictions;
 
     rec.plan_ms = ms;

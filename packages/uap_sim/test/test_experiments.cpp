@@ -1,6 +1,8 @@
 // Experiment plans: validation with named errors, resumable and sharded runs giving the same
 // tables, bootstrap intervals.
 #include "uap_sim/experiments.hpp"
+#include "uap_sim/methods.hpp"
+#include "uap_sim/prediction_memo.hpp"
 
 #include <gtest/gtest.h>
 
@@ -209,3 +211,44 @@ TEST(Experiments, BootstrapIntervalsBracketTheFigures) {
 }
 
 }  // namespace
+
+TEST(Experiments, CellsSharingAPredictorAreGroupedAndEveryCellIsInOneGroup) {
+  const sim::ExperimentPlan plan =
+      sim::load_experiment_plan(fs::path(UAP_REPO_ROOT) / "scenarios/experiments/paper.yaml");
+  const auto cells = sim::experiment_cells(plan);
+  const auto groups = sim::experiment_groups(plan, cells);
+  const auto reg = sim::MethodRegistry::load(plan.methods_file.empty() ? sim::MethodRegistry::default_file()
+                                                                          : plan.methods_file);
+  std::vector<int> seen(cells.size(), 0);
+  std::size_t shared = 0;
+  for (const auto& g : groups) {
+    ASSERT_FALSE(g.empty());
+    EXPECT_LE(g.size(), sim::kMaxExperimentGroup);
+    const auto& c0 = cells[g.front()];
+    for (const std::size_t i : g) {
+      ++seen[i];
+      EXPECT_EQ(cells[i].suite, c0.suite);
+      EXPECT_EQ(cells[i].perception, c0.perception);
+      EXPECT_EQ(sim::predictor_identity(reg.spec(cells[i].method)), sim::predictor_identity(reg.spec(c0.method)));
+    }
+    if (g.size() > 1) shared += g.size();
+  }
+  for (std::size_t i = 0; i < cells.size(); ++i) EXPECT_EQ(seen[i], 1) << cells[i].method;
+  EXPECT_GT(shared, cells.size() / 2) << "most cells share their predictions with another";
+  const auto group_of = [&](const std::string& method, const std::string& planner) {
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      for (const std::size_t i : groups[g]) {
+        if (cells[i].suite == "generated" && cells[i].perception == "ideal" && cells[i].method == method &&
+            cells[i].planner == planner) {
+          return g;
+        }
+      }
+    }
+    return groups.size();
+  };
+  // one model, two risk models, two planners: one group; another member count: another group
+  EXPECT_EQ(group_of("sau_lau_eu_avgr", "sampling"), group_of("sau_lau_eu_maxr", "refined"));
+  EXPECT_EQ(group_of("sau_lau_wr", "sampling"), group_of("sau_lau_maxr", "refined"));
+  EXPECT_NE(group_of("sau_eu_maxr_mc_m2", "sampling"), group_of("sau_eu_maxr_mc_m3", "sampling"));
+  EXPECT_NE(group_of("sau", "sampling"), groups.size());
+}

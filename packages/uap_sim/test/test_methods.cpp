@@ -173,3 +173,70 @@ TEST(Methods, TheRefinedPlannerRunsAnyMethodAndNamesEveryFallback) {
   EXPECT_GT(planned, 0);
   fs::remove_all(dir);
 }
+
+TEST(Methods, SharedPredictionsChangeNoResultAndCountTheirComputeTime) {
+  // Two methods on one model (different risk models) and one of them with both planners: with
+  // the memo, one worker runs every run of a scenario and the later runs reuse the first one's
+  // predictions. Every result but the measured times must equal the runs without it, with one
+  // and with two workers, and the reused predictions are charged what they cost.
+  const fs::path dir = fs::temp_directory_path() / ("uap_shared_" + std::to_string(::getpid()));
+  sim::EvaluationRequest req;
+  req.scenarios = fresh_scenarios(dir, 4, 31337);
+  req.runs = {{"sau_lau_wr", "sampling"}, {"sau_lau_maxr", "sampling"}, {"sau_lau_maxr", "refined"}};
+  req.methods_file = methods_file();
+  req.progress = false;
+  const auto without = [&] {
+    sim::EvaluationRequest r = req;
+    r.share_predictions = false;
+    return sim::evaluate(r, std::cerr);
+  }();
+  const auto results_file = [](const std::vector<sim::ScenarioResult>& rs) {
+    // results.csv without its two measured columns (plan_ms_mean, plan_ms_max)
+    std::ostringstream csv;
+    sim::write_results_csv(csv, rs);
+    std::istringstream in(csv.str());
+    std::string out;
+    for (std::string line; std::getline(in, line);) {
+      int field = 0;
+      for (const char ch : line) {
+        if (ch == ',') ++field;
+        if (field != 11 && field != 12) out += ch;
+      }
+      out += '\n';
+    }
+    return out;
+  };
+  for (const int jobs : {1, 2}) {
+    sim::EvaluationRequest r = req;
+    r.jobs = jobs;
+    const auto shared = sim::evaluate(r, std::cerr);
+    ASSERT_EQ(shared.results.size(), without.results.size());
+    for (const auto& a : shared.results) EXPECT_NE(a.outcome, "error") << a.error;
+    EXPECT_EQ(results_file(shared.results), results_file(without.results)) << "jobs " << jobs;
+    if (jobs > 1) continue;  // workers hand their results over as CSV text: compared as such
+    for (std::size_t i = 0; i < shared.results.size(); ++i) {
+      const auto& a = shared.results[i];
+      const auto& b = without.results[i];
+      const std::string what = a.method + " " + a.planner + " " + a.file;
+      EXPECT_EQ(a.outcome_step, b.outcome_step) << what;
+      EXPECT_EQ(a.mean_speed_mps, b.mean_speed_mps) << what;
+      EXPECT_EQ(a.mean_abs_jerk_mps3, b.mean_abs_jerk_mps3) << what;
+      EXPECT_EQ(a.mean_abs_steering_rate_radps, b.mean_abs_steering_rate_radps) << what;
+    }
+  }
+  // The memo itself: the second method's run of a scenario computes nothing new.
+  const auto reg = sim::MethodRegistry::load(methods_file());
+  sim::PredictionMemo memo;
+  const auto first = sim::evaluate_one(req.scenarios[0], reg.spec("sau_lau_wr"), "sampling",
+                                       sim::perception_preset("ideal"), nullptr, nullptr, {}, 0, &memo);
+  const std::size_t computed = memo.misses();
+  EXPECT_EQ(computed, static_cast<std::size_t>(first.steps));
+  EXPECT_EQ(memo.hits(), 0u);
+  const auto second = sim::evaluate_one(req.scenarios[0], reg.spec("sau_lau_maxr"), "sampling",
+                                        sim::perception_preset("ideal"), nullptr, nullptr, {}, 0, &memo);
+  EXPECT_GT(memo.hits(), 0u);
+  EXPECT_EQ(memo.hits() + memo.misses(), static_cast<std::size_t>(first.steps + second.steps));
+  EXPECT_LE(memo.misses() - computed, static_cast<std::size_t>(std::max(0, second.steps - first.steps)))
+      << "only steps beyond the first run's end are new";
+  fs::remove_all(dir);
+}

@@ -3,12 +3,15 @@
 #include "scenes.hpp"
 #include "uap_scenario/io.hpp"
 #include "uap_sim/generator.hpp"
+#include "uap_sim/prediction_memo.hpp"
 #include "uap_sim/replay_planner.hpp"
 #include "uap_sim/simulator.hpp"
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 namespace {
 
@@ -183,6 +186,123 @@ TEST(ClosedLoop, CandidatesAreAskedForOnlyOnTheRecordedSteps) {
 TEST(ClosedLoop, UnknownPlanningProblemIsAnError) {
   auto sc = sim::testing::straight_road(1, 100.0, {}, 0, 10.0, 1.75, 0.0, 10, 20, 50.0, 1.75);
   EXPECT_THROW(sim::ClosedLoop(sc, 1), std::invalid_argument);
+}
+
+/// Predicts every observed obstacle standing still; counts its calls and takes `sleep_ms` each.
+struct CountingPredictor final : core::Predictor {
+  int* calls;
+  int sleep_ms;
+  CountingPredictor(int* c, int s) : calls(c), sleep_ms(s) {}
+  [[nodiscard]] std::string_view name() const override { return "counting"; }
+  core::PredictionSet predict(const std::vector<core::ObservedObstacle>& observed, double t0, int n, double dt) override {
+    ++*calls;
+    if (sleep_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(sleep_ms));
+    core::PredictionSet p;
+    p.t0_s = t0;
+    p.dt_s = dt;
+    for (const auto& o : observed) {
+      core::ObstaclePrediction op(o.id, o.type, o.length_m, o.width_m, 1, 1, n);
+      op.set_weight(0, 0, 1.0);
+      for (int t = 0; t < n; ++t) op.at(0, 0, t).mean = core::Vec2(o.history.back().state.x, o.history.back().state.y);
+      p.obstacles.push_back(std::move(op));
+    }
+    return p;
+  }
+};
+
+std::vector<core::ObservedObstacle> one_observed(double x) {
+  core::ObservedObstacle o;
+  o.id = 7;
+  o.type = core::ObstacleType::car;
+  o.length_m = 4.5;
+  o.width_m = 1.8;
+  for (int k = 0; k < 3; ++k) {
+    core::ObservedSample s;
+    s.step = k;
+    s.observed = k != 1;  // a gap
+    s.state.x = x + k;
+    s.state.y = 1.75;
+    o.history.push_back(s);
+  }
+  return {o};
+}
+
+TEST(PredictionMemo, TheSameInputIsComputedOnceAndAnyDifferenceIsComputedAgain) {
+  int calls = 0;
+  sim::PredictionMemo memo;
+  sim::MemoizedPredictor a(std::make_unique<CountingPredictor>(&calls, 0), "model A", memo);
+  sim::MemoizedPredictor b(std::make_unique<CountingPredictor>(&calls, 0), "model A", memo);
+  sim::MemoizedPredictor other(std::make_unique<CountingPredictor>(&calls, 0), "model B", memo);
+  const auto p1 = a.predict(one_observed(10.0), 1.0, 30, 0.1);
+  EXPECT_FALSE(a.last_reused_ms().has_value());
+  const auto p2 = b.predict(one_observed(10.0), 1.0, 30, 0.1);  // another run, the same predictor
+  EXPECT_EQ(calls, 1);
+  ASSERT_TRUE(b.last_reused_ms().has_value());
+  EXPECT_GE(*b.last_reused_ms(), 0.0);
+  ASSERT_EQ(p2.obstacles.size(), 1u);
+  EXPECT_EQ(p2.obstacles[0].at(0, 0, 29).mean, p1.obstacles[0].at(0, 0, 29).mean);
+  (void)other.predict(one_observed(10.0), 1.0, 30, 0.1);  // another predictor identity
+  EXPECT_EQ(calls, 2);
+  (void)a.predict(one_observed(10.0 + 1e-12), 1.0, 30, 0.1);  // one coordinate differs
+  EXPECT_EQ(calls, 3);
+  (void)a.predict(one_observed(10.0), 1.0, 20, 0.1);  // another horizon
+  (void)a.predict(one_observed(10.0), 1.1, 30, 0.1);  // another time
+  auto hidden = one_observed(10.0);
+  hidden[0].history[2].observed = false;  // the same states, one sample unobserved
+  (void)a.predict(hidden, 1.0, 30, 0.1);
+  EXPECT_EQ(calls, 6);
+  EXPECT_EQ(memo.hits(), 1u);
+  EXPECT_EQ(memo.misses(), 6u);
+  memo.clear();
+  (void)b.predict(one_observed(10.0), 1.0, 30, 0.1);
+  EXPECT_EQ(calls, 7) << "cleared between scenarios";
+}
+
+TEST(PredictionMemo, IdentityIsThePredictorAndItsParametersNotTheRiskOrPlanner) {
+  sim::MethodSpec a;
+  a.name = "a";
+  a.predictor = "network";
+  a.risk = "wR";
+  a.params = {{"model", "models/sau_lau"}, {"risk_config", "r1.yaml"}, {"planner_config", "p1.yaml"}};
+  sim::MethodSpec b = a;
+  b.name = "b";
+  b.risk = "maxR";
+  b.planner = "refined";
+  b.params["risk_config"] = "r2.yaml";
+  b.params["planner_config"] = "p2.yaml";
+  EXPECT_EQ(sim::predictor_identity(a), sim::predictor_identity(b));
+  sim::MethodSpec fewer = a;
+  fewer.params["members"] = "2";
+  EXPECT_NE(sim::predictor_identity(a), sim::predictor_identity(fewer));
+  sim::MethodSpec fixed = a;
+  fixed.params["covariance"] = "fixed";
+  EXPECT_NE(sim::predictor_identity(a), sim::predictor_identity(fixed));
+  sim::MethodSpec cv = a;
+  cv.predictor = "cv";
+  EXPECT_NE(sim::predictor_identity(a), sim::predictor_identity(cv));
+  sim::MethodSpec none;
+  none.predictor = "none";
+  EXPECT_TRUE(sim::predictor_identity(none).empty());
+}
+
+TEST(ClosedLoop, AReusedPredictionIsChargedTheTimeItTookToCompute) {
+  // A predictor that takes 20 ms: the second run takes every prediction from the memo, and its
+  // cycle times still include the 20 ms, so plan_ms means the same with and without the memo.
+  std::vector<sim::testing::MovingObstacle> obs = {{1234, core::ObstacleType::car, 4.5, 1.8, 150.0, 5.25, 8.0}};
+  auto sc = sim::testing::straight_road(2, 300.0, obs, 200, 10.0, 1.75, 10.0, 25, 40, 40.0, 1.75);
+  sim::ClosedLoop loop(sc, 9000);
+  int calls = 0;
+  sim::PredictionMemo memo;
+  sim::MemoizedPredictor first(std::make_unique<CountingPredictor>(&calls, 20), "slow", memo);
+  sim::MemoizedPredictor second(std::make_unique<CountingPredictor>(&calls, 20), "slow", memo);
+  sim::testing::ConstantVelocityPlanner p;
+  const auto r1 = loop.run(p, &first, nullptr, {});
+  const int computed = calls;
+  ASSERT_GT(computed, 3);
+  const auto r2 = loop.run(p, &second, nullptr, {});
+  EXPECT_EQ(calls, computed) << "the second run computed predictions";
+  ASSERT_EQ(r2.plan_ms.size(), r1.plan_ms.size());
+  for (const double ms : r2.plan_ms) EXPECT_GE(ms, 20.0);
 }
 
 }  // namespace

@@ -378,7 +378,7 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   xp->add_option("--out", x->out, "output folder: cells/, suites/, tables/ (finished cells are reused)")->required();
   xp->add_flag("--quick", x->quick, "a few scenarios per suite and the tables marked quick (CI)");
   xp->add_option("--jobs", x->jobs, "worker processes (default 1)");
-  xp->add_option("--shard", x->shard, "i/n: run the i-th of n disjoint sets of cells (tables show what is present)");
+  xp->add_option("--shard", x->shard, "i/n: run the i-th of n disjoint sets of cell groups (tables show what is present)");
   xp->add_flag("--quiet", x->quiet, "no progress bars");
   xp->add_flag("--tables-only", x->tables_only,
                "compute nothing (no cell, Table 1 or case): write the tables from what DIR holds");

@@ -6,6 +6,7 @@
 #include "uap_sim/methods.hpp"
 #include "uap_sim/metrics.hpp"
 #include "uap_sim/perception.hpp"
+#include "uap_sim/prediction_memo.hpp"
 #include "uap_sim/simulator.hpp"
 
 #include <filesystem>
@@ -27,10 +28,21 @@ namespace uap::sim {
 /// Parses "i/n". Throws std::invalid_argument.
 void parse_shard(const std::string& text, int& i, int& n);
 
+/// One method with one planner ("" = the method's own).
+struct EvaluationRun {
+  std::string method;
+  std::string planner;
+};
+
 struct EvaluationRequest {
   std::vector<std::filesystem::path> scenarios;
   std::vector<std::string> methods;
   std::string planner;               ///< "" = each method's own
+  /// When not empty: these (method, planner) runs instead of every method with `planner`.
+  std::vector<EvaluationRun> runs;
+  /// Runs of a scenario whose methods have the same predictor share its predictions (one worker
+  /// runs every run of a scenario, with a PredictionMemo). Results are the same either way.
+  bool share_predictions = true;
   std::string perception = "ideal";
   int jobs = 1;                      ///< worker processes
   std::filesystem::path methods_file;  ///< "" = MethodRegistry::default_file()
@@ -44,14 +56,17 @@ struct EvaluationOutput {
 
 /// Runs one scenario file with one method. Failures to load or instantiate become outcome "error".
 /// `record_plans_every` > 0 keeps plans and predictions in `full` for renders (SimulationConfig).
+/// `memo`: predictions shared with the other runs of this scenario (see prediction_memo.hpp); the
+/// caller clears it before the next scenario.
 [[nodiscard]] ScenarioResult evaluate_one(const std::filesystem::path& file, const MethodSpec& method,
                                           const std::string& planner, const PerceptionConfig& perception,
                                           std::vector<StepTime>* steps = nullptr,
                                           SimulationResult* full = nullptr, const StepObserver& observer = {},
-                                          int record_plans_every = 0);
+                                          int record_plans_every = 0, PredictionMemo* memo = nullptr);
 
-/// Runs everything; with jobs > 1 forks that many worker processes. Throws std::runtime_error on
-/// bad input (unknown method or preset, unreadable methods file).
+/// Runs everything; with jobs > 1 forks that many worker processes, each taking whole scenarios
+/// (every run of a scenario in one worker). Throws std::runtime_error on bad input (unknown method
+/// or preset, unreadable methods file).
 [[nodiscard]] EvaluationOutput evaluate(const EvaluationRequest& request, std::ostream& progress_out);
 
 /// Noise seed of a scenario: the preset's seed mixed with a hash of the benchmark id, so the same

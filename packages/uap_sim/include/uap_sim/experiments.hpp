@@ -5,6 +5,7 @@
 
 #include "uap_sim/metrics.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
@@ -102,7 +103,7 @@ struct ExperimentOptions {
   std::filesystem::path out;  ///< cells/, suites/, tables/
   bool quick = false;
   int jobs = 1;
-  int shard_index = 1;        ///< run the cells i, i + n, ... of the plan's cell list
+  int shard_index = 1;        ///< run the groups i, i + n, ... of experiment_groups
   int shard_count = 1;
   bool progress = true;
   bool tables_only = false;   ///< compute nothing: write the tables from the cells present
@@ -116,6 +117,15 @@ struct ExperimentCell {
 
 /// Every distinct cell of the plan, in a fixed order (tables, rows, suites, planners, perceptions).
 [[nodiscard]] std::vector<ExperimentCell> experiment_cells(const ExperimentPlan& plan);
+
+/// Cells that share a predictor (same suite, perception and predictor_identity) form one group of
+/// at most kMaxExperimentGroup cells, in the order of their first cell; a group is evaluated in
+/// one go, so its runs of a scenario share the scenario's predictions, and `--shard i/n` takes
+/// every n-th group. A cell without a predictor is a group of its own. Returns indices into
+/// `cells`. Throws std::runtime_error when the methods file cannot be read.
+inline constexpr std::size_t kMaxExperimentGroup = 8;
+[[nodiscard]] std::vector<std::vector<std::size_t>> experiment_groups(const ExperimentPlan& plan,
+                                                                      const std::vector<ExperimentCell>& cells);
 
 /// A cell's figures: SR, CR and AS with 95 % bootstrap intervals over scenarios, and the mean
 /// planning cycle.

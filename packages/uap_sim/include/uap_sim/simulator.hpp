@@ -93,7 +93,8 @@ class ClosedLoop {
   ClosedLoop& operator=(const ClosedLoop&) = delete;
 
   /// One closed-loop run. `predictor` and `risk` may be null (then the planner gets an empty
-  /// PredictionSet and no risk model).
+  /// PredictionSet and no risk model). A MemoizedPredictor's reused predictions are charged the
+  /// compute time they were computed in, so plan_ms is the cycle's cost with or without the memo.
   [[nodiscard]] SimulationResult run(core::TrajectoryPlanner& planner, core::Predictor* predictor,
                                      core::RiskModel* risk, const PerceptionConfig& perception,
                                      const StepObserver& observer = {}, const GroundTruthRisk* ground_truth = nullptr) const;
