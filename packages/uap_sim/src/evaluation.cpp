@@ -179,6 +179,7 @@ ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, cons
     }
     SimulationConfig config;
     config.record_plans_every = record_plans_every;
+    config.risk_curves = full != nullptr || static_cast<bool>(observer);  // nothing else reads them
     ClosedLoop loop(sc, pp.id, config);
     // A start no planner can change: the scenario is not a planning task for this product.
     const ClosedLoop::Check start = loop.check(initial_ego_state(sc, pp), loop.first_step());

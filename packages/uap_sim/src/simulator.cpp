@@ -293,10 +293,10 @@ SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predict
     rec.observed = static_cast<int>(observed.size());
     rec.observed_ids.reserve(observed.size());
     for (const auto& o : observed) rec.observed_ids.push_back(o.id);
-    if (risk != nullptr && !plan.trajectory.empty()) {
+    if (config_.risk_curves && risk != nullptr && !plan.trajectory.empty()) {
       rec.risk_prediction = risk->evaluate(plan.trajectory, config_.vehicle, predictions).total;
     }
-    if (ground_truth != nullptr && ground_truth->model != nullptr && ground_truth->futures && !plan.trajectory.empty()) {
+    if (config_.risk_curves && ground_truth != nullptr && ground_truth->model != nullptr && ground_truth->futures && !plan.trajectory.empty()) {
       const core::PredictionSet truth = ground_truth->futures(ego.t_s, config_.horizon_steps, dt);
       rec.risk_ground_truth = ground_truth->model->evaluate(plan.trajectory, config_.vehicle, truth).total;
     }

@@ -240,3 +240,28 @@ TEST(Methods, SharedPredictionsChangeNoResultAndCountTheirComputeTime) {
       << "only steps beyond the first run's end are new";
   fs::remove_all(dir);
 }
+
+TEST(Methods, RiskCurvesAreComputedWhenReadAndChangeNoOutcome) {
+  // evaluate_one computes each plan's risk (prediction / ground truth) only for a caller that
+  // reads the steps (cases, renders, run logs); the outcome is the same either way.
+  const fs::path dir = fs::temp_directory_path() / ("uap_curves_" + std::to_string(::getpid()));
+  const auto reg = sim::MethodRegistry::load(methods_file());
+  for (const auto& file : fresh_scenarios(dir, 2, 8080)) {
+    sim::SimulationResult full;
+    const auto with = sim::evaluate_one(file, reg.spec("sau"), "", sim::perception_preset("ideal"), nullptr, &full);
+    const auto without = sim::evaluate_one(file, reg.spec("sau"), "", sim::perception_preset("ideal"));
+    ASSERT_NE(with.outcome, "error") << with.error;
+    EXPECT_EQ(with.outcome, without.outcome);
+    EXPECT_EQ(with.outcome_step, without.outcome_step);
+    EXPECT_EQ(with.mean_speed_mps, without.mean_speed_mps);
+    int planned = 0;
+    for (const auto& s : full.steps) {
+      if (s.step == full.outcome_step) continue;  // the terminal step is not planned
+      ++planned;
+      EXPECT_GE(s.risk_prediction, 0.0) << "step " << s.step;
+      EXPECT_GE(s.risk_ground_truth, 0.0) << "step " << s.step;
+    }
+    EXPECT_GT(planned, 10);
+  }
+  fs::remove_all(dir);
+}

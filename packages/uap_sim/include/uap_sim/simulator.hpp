@@ -32,6 +32,10 @@ struct SimulationConfig {
   int horizon_steps = 30;           ///< prediction horizon handed to the predictor
   bool stop_at_traffic_end = true;  ///< also time out at the end of the recorded traffic (never before the goal's end)
   int record_plans_every = 0;       ///< keep the plan (candidates) and predictions every this many steps (0: never), for renders
+  /// Compute each executed plan's risk (prediction) and risk (ground truth) for StepRecord (run
+  /// logs, case figures, renders). Evaluations that read neither turn it off: two more risk
+  /// evaluations per step that change no outcome.
+  bool risk_curves = true;
 };
 
 /// What the planner saw and returned at a step (kept only where SimulationConfig asks).
