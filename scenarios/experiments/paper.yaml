@@ -151,6 +151,14 @@ experiments:
       suite: real
       select: {succeeds: sau_lau_eu_avgr, fails: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc]}
       methods: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc, sau_lau_eu_avgr]
+    # the same under perception noise 0.1 (Table 7's third preset), where the generated suite is no
+    # longer at its ceiling: selected from the Table 7 cells (CV has none there; it runs beside)
+    - name: only_comprehensive_noise
+      title: "Only SAU&LAU&EU reaches the goal (perception noise 0.1)"
+      suite: generated
+      perception: noise_0.1
+      select: {succeeds: sau_lau_eu_avgr, fails: [non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc]}
+      methods: [cv, non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc, sau_lau_eu_avgr]
     # where uncertainty-aware planning helps at all: the comprehensive method reaches the goal and CV does not
     - name: comprehensive_not_cv
       title: "SAU&LAU&EU reaches the goal, CV does not"

@@ -252,6 +252,10 @@ ExperimentPlan load_experiment_plan(const fs::path& file) {
       if (c.scenario.empty() == c.succeeds.empty()) bad(file, where, "needs exactly one of 'scenario' and 'select: {succeeds, fails}'");
       c.methods = strings(n["methods"], file, where + ".methods");
       c.planner = n["planner"].as<std::string>(c.planner);
+      c.perception = n["perception"].as<std::string>(c.perception);
+      if (std::find(presets.begin(), presets.end(), c.perception) == presets.end()) {
+        bad(file, where + ".perception", "unknown perception preset '" + c.perception + "'");
+      }
       for (const auto& m : c.methods) (void)methods.spec(m);
       if (!c.succeeds.empty()) (void)methods.spec(c.succeeds);
       for (const auto& m : c.fails) (void)methods.spec(m);
@@ -580,9 +584,10 @@ void run_plan_case(const ExperimentPlan& plan, const ExperimentCase& c, const Ex
     std::vector<std::string> needed = c.fails;
     needed.push_back(c.succeeds);
     for (const auto& m : needed) {
-      const fs::path results = ExperimentCell{c.suite, m, "sampling", "ideal"}.dir(o.out, o.quick) / "results.csv";
+      const fs::path results = ExperimentCell{c.suite, m, "sampling", c.perception}.dir(o.out, o.quick) / "results.csv";
       if (!fs::exists(results)) {
-        log << "experiments: case " << c.name << " waits for the cell " << c.suite << " · " << m << " · sampling · ideal\n";
+        log << "experiments: case " << c.name << " waits for the cell " << c.suite << " · " << m << " · sampling · "
+            << c.perception << "\n";
         return;
       }
       for (const auto& r : read_results_csv(results)) outcome[m][r.scenario] = r.outcome;
@@ -602,7 +607,8 @@ void run_plan_case(const ExperimentPlan& plan, const ExperimentCase& c, const Ex
       std::string list;
       for (const auto& m : c.fails) list += (list.empty() ? "" : ", ") + m;
       const std::string text = "### " + c.title + "\n\nNo scenario of suite " + c.suite + " where " + c.succeeds +
-                               " reaches the goal and none of " + list + " does (sampling planner, ideal perception).\n";
+                               " reaches the goal and none of " + list + " does (sampling planner, perception " +
+                               c.perception + ").\n";
       write_file_atomically(dir / "case.md", text);
       write_file_atomically(dir / "case.json", nlohmann::json{{"scenario", nullptr}, {"title", c.title}, {"reason", text}}.dump(2) + "\n");
       log << "experiments: case " << c.name << ": no scenario qualifies\n";
@@ -616,7 +622,9 @@ void run_plan_case(const ExperimentPlan& plan, const ExperimentCase& c, const Ex
   q.scenario = chosen;
   q.methods_file = plan.methods_file;
   q.out = dir;
-  q.title = c.title + " — " + chosen.stem().string() + (o.quick ? " (quick run)" : "");
+  q.perception = c.perception;
+  q.title = c.title + " — " + chosen.stem().string() + (c.perception == "ideal" ? "" : " · " + c.perception) +
+            (o.quick ? " (quick run)" : "");
   for (const auto& m : c.methods) q.runs.push_back({m, m, c.planner});
   (void)run_case(q);
   report.cases.push_back(dir);

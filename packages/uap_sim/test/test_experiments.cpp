@@ -85,6 +85,8 @@ TEST(Experiments, RefusesBadPlansNamingTheEntry) {
   refused(t + "  cases:\n    - {name: c, suite: gen, scenario: X, select: {succeeds: cv, fails: [cv]}, methods: [cv]}\n",
           "cases.c: needs exactly one");
   refused(t + "  cases:\n    - {name: c, suite: gen, scenario: X, methods: [no_such_method]}\n", "no_such_method");
+  refused(t + "  cases:\n    - {name: c, suite: gen, scenario: X, perception: fog, methods: [cv]}\n",
+          "cases.c.perception: unknown perception preset 'fog'");
   refused(t + "  prediction: {models: [nowhere], suites: [{suite: gen}]}\n", "prediction.models");
   refused(t + "  prediction: {models: [], suites: [{suite: nowhere}]}\n", "prediction.suites: unknown suite 'nowhere'");
   fs::remove_all(dir);

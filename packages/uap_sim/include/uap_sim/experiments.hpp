@@ -76,11 +76,13 @@ struct ExperimentCase {
   std::string suite;
   std::string scenario;  ///< benchmark id in the suite; under --quick: the suite's first scenario
   /// Instead of `scenario`: the first scenario of the suite (by name) where the cell of
-  /// `succeeds` (sampling planner, ideal perception) reached the goal and every cell of `fails` did not.
+  /// `succeeds` (sampling planner, the case's perception) reached the goal and every cell of
+  /// `fails` did not.
   std::string succeeds;
   std::vector<std::string> fails;
   std::vector<std::string> methods;
   std::string planner = "sampling";
+  std::string perception = "ideal";  ///< the preset the case runs (and selects its scenario) with
 };
 
 struct ExperimentPlan {
