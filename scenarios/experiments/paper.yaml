@@ -154,7 +154,7 @@ experiments:
     # the same under perception noise 0.1 (Table 7's third preset), where the generated suite is no
     # longer at its ceiling: selected from the Table 7 cells (CV has none there; it runs beside)
     - name: only_comprehensive_noise
-      title: "Only SAU&LAU&EU reaches the goal (perception noise 0.1)"
+      title: "Of the network methods only SAU&LAU&EU reaches the goal (perception noise 0.1)"
       suite: generated
       perception: noise_0.1
       select: {succeeds: sau_lau_eu_avgr, fails: [non_uap, sau, sau_lau_maxr, sau_eu_maxr_mc]}
