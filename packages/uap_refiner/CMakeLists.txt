@@ -28,6 +28,11 @@ target_include_directories(uap_refiner PUBLIC
   $<INSTALL_INTERFACE:include>)
 # nlp.hpp derives from Ipopt's TNLP and config.hpp takes a YAML::Node: both public
 target_link_libraries(uap_refiner PUBLIC uap_core::uap_core yaml-cpp PkgConfig::IPOPT)
+# src/refiner.cpp replaces Ipopt 3.11's getrusage-based CpuTime / SysTime: every executable that
+# links the refiner exports these definitions, so that libipopt's calls bind to them
+target_link_options(uap_refiner INTERFACE
+  "LINKER:--export-dynamic-symbol=_ZN5Ipopt7CpuTimeEv"
+  "LINKER:--export-dynamic-symbol=_ZN5Ipopt7SysTimeEv")
 
 set(UAP_IPOPT_OPTIONS_FILE "${CMAKE_CURRENT_SOURCE_DIR}/../../third_party_configs/ipopt/ipopt.opt")
 

@@ -3,6 +3,7 @@
 
 #include "uap_refiner/nlp.hpp"
 
+#include <IpUtils.hpp>
 #include <malloc.h>
 
 #include <chrono>
@@ -10,6 +11,22 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+// Ipopt 3.11 times every sub-task of every iteration (TimedTask::Start / End) with CpuTime() and
+// SysTime(), each a getrusage system call: about 1 800 calls per solve, 1.35 us each on this
+// machine, and nothing reads the result (the refiner prints no statistics and enforces its CPU
+// limit itself, in RefinerNlp's iteration callback). Ipopt >= 3.14 can switch the timing off
+// (option timing_statistics); 3.11 cannot, but it calls both through its PLT, so these
+// definitions in the executable take their place (the link exports them, see CMakeLists.txt).
+// CpuTime() reads the steady clock instead (a solve runs on one thread, so on an idle core this
+// is its CPU time); SysTime() is 0. Ipopt's iterates depend on neither. Test:
+// IpoptClock.IpoptsTimingReadsTheSteadyClock.
+namespace Ipopt {
+Number CpuTime() {
+  return std::chrono::duration<Number>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+Number SysTime() { return 0.0; }
+}  // namespace Ipopt
 
 namespace uap::refiner {
 

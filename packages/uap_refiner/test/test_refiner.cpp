@@ -5,9 +5,12 @@
 
 #include "uap_core/occupancy.hpp"
 
+#include <IpUtils.hpp>
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -260,6 +263,24 @@ TEST(Refiner, ShortWarmStartIsExtendedAndConcurrentSolvesAreSafe) {
   ASSERT_EQ(a.trajectory.size(), 31U);
   for (std::size_t k = 0; k < 31; ++k) EXPECT_DOUBLE_EQ(a.trajectory.states[k].x, b.trajectory.states[k].x);
   EXPECT_GT(a.trajectory.states.back().v, 9.0);
+}
+
+// refiner.cpp replaces Ipopt 3.11's getrusage-based CpuTime / SysTime: libipopt's calls must bind
+// to those definitions (the executable exports them), and CpuTime must be the steady clock, which
+// advances while the thread sleeps (process CPU time would not)
+TEST(IpoptClock, IpoptsTimingReadsTheSteadyClock) {
+  void* bound = ::dlsym(RTLD_DEFAULT, "_ZN5Ipopt7CpuTimeEv");
+  ASSERT_NE(bound, nullptr);
+  EXPECT_EQ(bound, reinterpret_cast<void*>(&Ipopt::CpuTime)) << "libipopt binds to its own CpuTime";
+  EXPECT_EQ(::dlsym(RTLD_DEFAULT, "_ZN5Ipopt7SysTimeEv"), reinterpret_cast<void*>(&Ipopt::SysTime));
+  const double t0 = Ipopt::CpuTime();
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  EXPECT_GE(Ipopt::CpuTime() - t0, 0.029);
+  EXPECT_EQ(Ipopt::SysTime(), 0.0);
+  // a solve still converges (the refiner's own CPU limit: CpuTimeCapReportsCpuLimit)
+  const core::ReferencePath ref = test::straight_path();
+  const core::PlanningContext ctx = test::context(ref, nullptr, 8.0);
+  EXPECT_TRUE(Refiner(test_config()).refine(ctx, test::straight_warm_start(8.0, 30), 12.0).accepted);
 }
 
 TEST(Refiner, RefusesAContextWithoutReferenceAndABadOptionsFile) {
