@@ -21,6 +21,7 @@ add_library(uap_core
   src/reference_path.cpp
   src/contracts.cpp
   src/atomic_file.cpp
+  src/goal.cpp
 )
 add_library(uap_core::uap_core ALIAS uap_core)
 target_compile_options(uap_core PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
@@ -31,7 +32,7 @@ target_include_directories(uap_core PUBLIC
 target_link_libraries(uap_core PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL fcl)
 # CGAL's -frounding-math (needed by its interval filters) costs ~20% on the Frenet hot path;
 # only occupancy.cpp uses CGAL, so the other sources opt out.
-set_source_files_properties(src/geometry.cpp src/collision.cpp src/reference_path.cpp src/contracts.cpp src/atomic_file.cpp
+set_source_files_properties(src/geometry.cpp src/collision.cpp src/reference_path.cpp src/contracts.cpp src/atomic_file.cpp src/goal.cpp
   PROPERTIES COMPILE_OPTIONS -fno-rounding-math)
 
 include(GNUInstallDirs)
@@ -54,7 +55,7 @@ install(DIRECTORY config/ DESTINATION share/uap_core/config)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(t test_geometry test_occupancy test_collision test_reference_path test_contracts test_atomic_file)
+  foreach(t test_geometry test_occupancy test_collision test_reference_path test_contracts test_atomic_file test_goal)
     add_executable(${t} test/${t}.cpp)
     target_link_libraries(${t} PRIVATE uap_core GTest::gtest_main)
     target_compile_options(${t} PRIVATE -Wall -Wextra)

@@ -108,7 +108,7 @@ int run_planner_node(const NodeOptions& o) {
         ctx.drivable = &fixtures->drivable();
         ctx.predictions = &p;
         ctx.risk = inst.risk.get();
-        ctx.goal = goal;
+        ctx.goal = &goal;
         ctx.keep_candidates = false;  // the message carries the selection only
         core::PlanResult plan = inst.planner->plan(ctx);
         if (inst.risk != nullptr && !plan.trajectory.empty()) {

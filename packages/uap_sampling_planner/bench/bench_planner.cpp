@@ -91,8 +91,8 @@ void BM_FullCycleTestRisk10Obstacles(benchmark::State& state) {
   ctx.drivable = &road().drivable;
   ctx.predictions = &pred;
   ctx.risk = &risk;
-  ctx.goal.s_goal_m = 150.0;
-  ctx.goal.time_s = {10.0, 15.0};
+  static const core::PlanningGoal goal = core::PlanningGoal::on_path(road().reference, 150.0, 160.0, -1.75, 1.75, 10.0, 15.0);
+  ctx.goal = &goal;
   double gen_ms = 0.0, check_ms = 0.0, risk_ms = 0.0;
   for (auto _ : state) {
     const core::PlanResult r = planner.plan(ctx);

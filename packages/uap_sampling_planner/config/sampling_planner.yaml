@@ -11,6 +11,10 @@ sampling_planner:
     include_current_speed: true     # plus the current speed as one more end velocity
     velocity_range_accel_mps2: 0.0  # a_max of v_min = max(0.01, v - a T), v_max = min(v + a/2 T, v_limit); 0 = vehicle a_max
     low_speed_threshold_mps: 3.0    # below it the lateral profile is planned over s, d(s)
+    short_velocity_samples: 0       # goal_directed: velocity keeping reaching its end velocity at short_end_time_s
+    short_end_time_s: 1.5           # [s]
+    position_targets: 0             # goal_directed: quintic s(t) to points inside the goal area with the goal's speed
+    goal_lateral_target: false      # goal_directed: one more lateral end offset, the goal's
   emergency:
     enabled: true                   # add the emergency set (braking + accelerating)
     lateral_targets: 8              # lateral targets per set, around the current offset
@@ -35,7 +39,11 @@ sampling_planner:
     k_global_path: 0.5              # k_g, weight of C_g (mean |d|) [1/m]
     boundary_harm_c: -4.591         # ignore-angle logistic intercept [1]
     boundary_harm_k: 0.185          # ignore-angle logistic slope [1/(m/s)]
-    target_max_speed_mps: 30.0      # cap of the speed needed to reach the goal [m/s]
+    preferred_speed_mps: 13.9       # desired speed max(current, this) where the goal window allows [m/s]
+    goal_braking_mps2: 2.0          # deceleration of the approach curves to the goal's exit / velocity [m/s^2]
+    goal_position_margin_m: 0.5     # the centre aims this far inside the goal area's arc-length range [m]
+    goal_velocity_lookahead_s: 3.0  # within this many seconds of the entry the goal velocity interval applies [s]
+    desired_speed: window_middle    # window_middle (round 1: area middle at window middle) or arrive_in_window (goal_directed)
     goal_lateral_lead_m: 30.0       # C_g aims at a goal beside the path from max(lead_m, lead_s * v) before it [m]
     goal_lateral_lead_s: 4.0        # [s]
     goal_lateral_margin_m: 0.5      # keep d = 0 when it is this far inside the goal's lateral range, else aim at its middle [m]

@@ -36,23 +36,30 @@ FrenetStart FrenetStart::from(const core::FrenetState& f) {
   return s;
 }
 
-void end_velocities(double v0, const core::PlanningGoal& goal, double v_limit, double a_max,
-                    const SamplingConfig& config, std::vector<double>& out) {
+std::string_view to_string(Longitudinal l) {
+  switch (l) {
+    case Longitudinal::velocity_keeping: return "velocity_keeping";
+    case Longitudinal::short_velocity_keeping: return "short_velocity_keeping";
+    case Longitudinal::position_target: return "position_target";
+  }
+  return "unknown";
+}
+
+void end_velocities(double v0, const std::optional<core::Interval>& goal_velocity, double v_limit, double a_max,
+                    double T, int n, bool include_current, std::vector<double>& out) {
   out.clear();
-  const double T = config.horizon_s;
   const double v = std::max(v0, 0.0);
   double hi = std::min(v + 0.5 * a_max * T, v_limit);
   double lo = std::max(0.01, v - a_max * T);
-  if (goal.velocity) {
-    lo = std::min(lo, std::max(0.01, goal.velocity->lo));
-    hi = std::max(hi, std::min(goal.velocity->hi, v_limit));
+  if (goal_velocity) {
+    lo = std::min(lo, std::max(0.01, goal_velocity->lo));
+    hi = std::max(hi, std::min(goal_velocity->hi, v_limit));
   }
   lo = std::min(lo, hi);
-  const int n = config.velocity_samples;
   for (int j = 0; j < n; ++j) {
     out.push_back(n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * static_cast<double>(j) / static_cast<double>(n - 1));
   }
-  if (config.include_current_speed) out.push_back(std::min(v, v_limit));
+  if (include_current) out.push_back(std::min(v, v_limit));
 }
 
 PathFrame path_frame(const core::ReferencePath& reference, double s) {
@@ -105,17 +112,65 @@ CandidateGenerator::CandidateGenerator(const SamplingPlannerConfig& config)
   for (int i = 0; i < n; ++i) {
     lateral_.push_back(n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1));
   }
+  if (config_.sampling.goal_lateral_target) lateral_.push_back(0.0);  // set per cycle
   velocities_.reserve(static_cast<std::size_t>(config_.sampling.velocity_samples + 1));
+  profiles_.reserve(static_cast<std::size_t>(config_.longitudinal_count()));
   lon_.resize(static_cast<std::size_t>(steps_ + 1));
   frames_.resize(static_cast<std::size_t>(steps_ + 1));
 }
 
-void CandidateGenerator::primary_profile(const FrenetStart& start, double v_end_mps) {
+void CandidateGenerator::plan_profiles(const FrenetStart& start, const GoalTarget& goal, double v_limit,
+                                       double a_range) {
+  const SamplingConfig& sc = config_.sampling;
+  profiles_.clear();
+  end_velocities(start.s_dot, goal.velocity, v_limit, a_range, sc.horizon_s, sc.velocity_samples, sc.include_current_speed,
+                 velocities_);
+  for (const double v : velocities_) profiles_.push_back({Longitudinal::velocity_keeping, v, sc.horizon_s, 0.0});
+  if (sc.short_velocity_samples > 0) {
+    end_velocities(start.s_dot, goal.velocity, v_limit, a_range, sc.short_end_time_s, sc.short_velocity_samples, false,
+                   velocities_);
+    for (const double v : velocities_) profiles_.push_back({Longitudinal::short_velocity_keeping, v, sc.short_end_time_s, 0.0});
+  }
+  if (sc.position_targets > 0) {
+    // Points inside the goal area ahead (entry .. exit), reached with the goal's speed: the middle
+    // of its velocity interval, or standstill while the window will not have opened on arrival.
+    const int n = sc.position_targets;
+    const double v0 = std::max(start.s_dot, 0.0);
+    const double lo = std::max(goal.s_entry_m, start.s + 0.1);
+    const bool usable = goal.has_goal && goal.has_position && goal.s_exit_m > lo;
+    for (int j = 0; j < n; ++j) {
+      Profile p{Longitudinal::position_target, std::min(v0, v_limit), sc.horizon_s, 0.0};
+      if (usable) {
+        p.s_target = lo + (goal.s_exit_m - lo) * (j + 0.5) / n;
+        const double distance = p.s_target - start.s;
+        double v_end = 0.0;
+        if (goal.velocity) {
+          v_end = std::clamp(0.5 * (std::max(goal.velocity->lo, 0.0) + goal.velocity->hi), 0.0, v_limit);
+        }
+        // Arrival time at a mean speed between the current and the end speed (at least 1 s).
+        const double T = std::max(1.0, 2.0 * distance / std::max(v0 + v_end, 0.5));
+        const double arrive = start_t_ + T;
+        if (!goal.velocity && arrive >= goal.t_lo_s) v_end = std::min(v0, v_limit);  // window open on arrival: pass through
+        p.v_end = v_end;
+        p.T = std::max(1.0, 2.0 * distance / std::max(v0 + v_end, 0.5));
+      } else {
+        p.kind = Longitudinal::velocity_keeping;  // no area ahead: a velocity-keeping stand-in
+      }
+      profiles_.push_back(p);
+    }
+  }
+}
+
+void CandidateGenerator::primary_profile(const FrenetStart& start, const Profile& p) {
   const double dt = config_.sampling.dt_s;
-  const Polynomial5 lon = quartic(start.s, start.s_dot, start.s_ddot, v_end_mps, 0.0, config_.sampling.horizon_s);
+  const Polynomial5 lon = p.kind == Longitudinal::position_target
+                              ? quintic(start.s, start.s_dot, start.s_ddot, p.s_target, p.v_end, 0.0, p.T)
+                              : quartic(start.s, start.s_dot, start.s_ddot, p.v_end, 0.0, p.T);
+  const double s_T = lon.value(p.T);
   for (int k = 0; k <= steps_; ++k) {
     const double t = k * dt;
-    lon_[static_cast<std::size_t>(k)] = {lon.value(t), lon.d1(t), lon.d2(t)};
+    lon_[static_cast<std::size_t>(k)] =
+        t <= p.T ? LonState{lon.value(t), lon.d1(t), lon.d2(t)} : LonState{s_T + p.v_end * (t - p.T), p.v_end, 0.0};
   }
 }
 
@@ -123,13 +178,13 @@ void CandidateGenerator::emergency_profile(const FrenetStart& start, const core:
                                            CandidateKind kind, double v_limit_mps) {
   const double dt = config_.sampling.dt_s;
   const double v0 = std::max(start.s_dot, 0.0);
-  lon_[0] = {start.s, v0, start.s_ddot};
+  lon_[0] = LonState{start.s, v0, start.s_ddot};
   if (kind == CandidateKind::emergency_brake) {
     const double a = config_.emergency.deceleration_mps2 > 0.0 ? config_.emergency.deceleration_mps2 : vehicle.a_max_mps2;
     const double t_stop = v0 / a;
     for (int k = 1; k <= steps_; ++k) {
       const double t = std::min(k * dt, t_stop);
-      lon_[static_cast<std::size_t>(k)] = {start.s + v0 * t - 0.5 * a * t * t, v0 - a * t, k * dt < t_stop ? -a : 0.0};
+      lon_[static_cast<std::size_t>(k)] = LonState{start.s + v0 * t - 0.5 * a * t * t, v0 - a * t, k * dt < t_stop ? -a : 0.0};
     }
   } else {
     // Piecewise-constant acceleration at the switching-speed limit of each step's start speed.
@@ -139,7 +194,7 @@ void CandidateGenerator::emergency_profile(const FrenetStart& start, const core:
       s += v * dt + 0.5 * a * dt * dt;
       v += a * dt;
       const double a_next = v < v_limit_mps ? vehicle.max_acceleration(v) : 0.0;
-      lon_[static_cast<std::size_t>(k)] = {s, v, a_next};
+      lon_[static_cast<std::size_t>(k)] = LonState{s, v, a_next};
     }
   }
 }
@@ -174,7 +229,7 @@ void CandidateGenerator::lateral(const FrenetStart& start, const core::State& eg
   if (headings != nullptr) headings[0] = core::Vec2(std::cos(ego.yaw), std::sin(ego.yaw));
   double sum_abs_d = 0.0;
   for (int k = 1; k <= steps_; ++k) {
-    const Longitudinal& l = lon_[static_cast<std::size_t>(k)];
+    const LonState& l = lon_[static_cast<std::size_t>(k)];
     core::FrenetState f;
     f.s = l.s;
     f.s_dot = l.s_dot;
@@ -226,20 +281,22 @@ void CandidateGenerator::lateral(const FrenetStart& start, const core::State& eg
 
 void CandidateGenerator::generate(const core::ReferencePath& reference, const FrenetStart& start,
                                   const core::State& ego, const core::VehicleParameters& vehicle,
-                                  const core::PlanningGoal& goal, std::vector<core::Candidate>& candidates,
+                                  const GoalTarget& goal, std::vector<core::Candidate>& candidates,
                                   std::vector<CandidateInfo>& info, const FeasibilityLimits* limits,
                                   std::vector<core::Vec2>* headings) {
   limits_ = limits;
+  start_t_ = ego.t_s;
   goal_d_ = 0.0;
   goal_lead_s_ = std::numeric_limits<double>::infinity();
-  if (goal.lateral_m && goal.lateral_m->hi >= goal.lateral_m->lo) {
-    // Aim at the goal's lateral range (centre inside it with a margin) from a lead distance before it.
-    // Keep to the path when it runs through the goal with a margin, else aim at the goal's middle.
-    const double lo = goal.lateral_m->lo, hi = goal.lateral_m->hi;
-    const double margin = std::min(config_.cost.goal_lateral_margin_m, 0.25 * (hi - lo));
-    goal_d_ = (lo + margin <= 0.0 && 0.0 <= hi - margin) ? 0.0 : 0.5 * (lo + hi);
-    goal_lead_s_ = goal.s_goal_m - std::max(config_.cost.goal_lateral_lead_m,
-                                            config_.cost.goal_lateral_lead_s * std::max(start.s_dot, 0.0));
+  if (goal.has_goal && goal.has_position && goal.d_m != 0.0) {
+    // C_g measures |d - d_goal| from a lead distance before a goal that lies beside the path.
+    goal_d_ = goal.d_m;
+    goal_lead_s_ = goal.s_entry_m - std::max(config_.cost.goal_lateral_lead_m,
+                                             config_.cost.goal_lateral_lead_s * std::max(start.s_dot, 0.0));
+  }
+  if (config_.sampling.goal_lateral_target) {
+    lateral_.back() = std::clamp(goal.has_position ? goal.d_m : 0.0, config_.sampling.lateral_min_m - 3.5,
+                                 config_.sampling.lateral_max_m + 3.5);
   }
   const std::size_t total = static_cast<std::size_t>(config_.primary_count() + config_.emergency_count());
   candidates.resize(total);
@@ -252,16 +309,19 @@ void CandidateGenerator::generate(const core::ReferencePath& reference, const Fr
                              : vehicle.v_max_mps;
   const double a_range =
       config_.sampling.velocity_range_accel_mps2 > 0.0 ? config_.sampling.velocity_range_accel_mps2 : vehicle.a_max_mps2;
-  end_velocities(start.s_dot, goal, v_limit, a_range, config_.sampling, velocities_);
+  plan_profiles(start, goal, v_limit, a_range);
   const bool low_speed = start.s_dot < config_.sampling.low_speed_threshold_mps;
-  const std::size_t nv = velocities_.size();
+  const std::size_t nv = profiles_.size();
   for (std::size_t j = 0; j < nv; ++j) {
-    primary_profile(start, velocities_[j]);
+    primary_profile(start, profiles_[j]);
     fill_frames(reference);
     for (std::size_t i = 0; i < lateral_.size(); ++i) {
       const std::size_t c = i * nv + j;
       info[c].kind = CandidateKind::primary;
-      info[c].end_speed_mps = velocities_[j];
+      info[c].longitudinal = profiles_[j].kind;
+      info[c].end_speed_mps = profiles_[j].v_end;
+      info[c].end_time_s = profiles_[j].T;
+      info[c].end_s_m = lon_.back().s;
       candidates[c].emergency = false;
       lateral(start, ego, lateral_[i], low_speed, candidates[c], info[c], heading_row(c));
     }
@@ -276,7 +336,10 @@ void CandidateGenerator::generate(const core::ReferencePath& reference, const Fr
         // The current offset and steps around it; with an even count the extra one is to the right.
         const double d = start.d + static_cast<double>(j - n / 2) * config_.emergency.lateral_step_m;
         info[c].kind = kind;
+        info[c].longitudinal = Longitudinal::velocity_keeping;
         info[c].end_speed_mps = lon_.back().s_dot;
+        info[c].end_time_s = config_.sampling.horizon_s;
+        info[c].end_s_m = lon_.back().s;
         candidates[c].emergency = true;
         lateral(start, ego, d, true, candidates[c], info[c], heading_row(c));  // d(s): bounded curvature
       }

@@ -24,6 +24,10 @@ void visit_fields(Config& c, F&& f) {
   f("sampling", "include_current_speed", c.sampling.include_current_speed);
   f("sampling", "velocity_range_accel_mps2", c.sampling.velocity_range_accel_mps2);
   f("sampling", "low_speed_threshold_mps", c.sampling.low_speed_threshold_mps);
+  f("sampling", "short_velocity_samples", c.sampling.short_velocity_samples);
+  f("sampling", "short_end_time_s", c.sampling.short_end_time_s);
+  f("sampling", "position_targets", c.sampling.position_targets);
+  f("sampling", "goal_lateral_target", c.sampling.goal_lateral_target);
   f("emergency", "enabled", c.emergency.enabled);
   f("emergency", "lateral_targets", c.emergency.lateral_targets);
   f("emergency", "lateral_step_m", c.emergency.lateral_step_m);
@@ -44,7 +48,11 @@ void visit_fields(Config& c, F&& f) {
   f("cost", "k_global_path", c.cost.k_global_path);
   f("cost", "boundary_harm_c", c.cost.boundary_harm_c);
   f("cost", "boundary_harm_k", c.cost.boundary_harm_k);
-  f("cost", "target_max_speed_mps", c.cost.target_max_speed_mps);
+  f("cost", "preferred_speed_mps", c.cost.preferred_speed_mps);
+  f("cost", "goal_braking_mps2", c.cost.goal_braking_mps2);
+  f("cost", "goal_position_margin_m", c.cost.goal_position_margin_m);
+  f("cost", "goal_velocity_lookahead_s", c.cost.goal_velocity_lookahead_s);
+  f("cost", "desired_speed", c.cost.desired_speed);
   f("cost", "goal_lateral_lead_m", c.cost.goal_lateral_lead_m);
   f("cost", "goal_lateral_lead_s", c.cost.goal_lateral_lead_s);
   f("cost", "goal_lateral_margin_m", c.cost.goal_lateral_margin_m);
@@ -53,6 +61,12 @@ void visit_fields(Config& c, F&& f) {
   f("selection", "emergency_in_primary", c.selection.emergency_in_primary);
   f("selection", "lazy_risk", c.selection.lazy_risk);
   f("output", "candidates", c.output.candidates);
+}
+
+DesiredSpeedModel desired_speed_from_string(const std::string& s, const std::string& where) {
+  if (s == "window_middle") return DesiredSpeedModel::window_middle;
+  if (s == "arrive_in_window") return DesiredSpeedModel::arrive_in_window;
+  throw std::invalid_argument(where + ": '" + s + "' is not one of window_middle, arrive_in_window");
 }
 
 core::CandidateTier tier_from_string(const std::string& s, const std::string& where) {
@@ -78,6 +92,8 @@ struct Reader {
     try {
       if constexpr (std::is_same_v<T, core::CandidateTier>) {
         field = tier_from_string(value.as<std::string>(), where);
+      } else if constexpr (std::is_same_v<T, DesiredSpeedModel>) {
+        field = desired_speed_from_string(value.as<std::string>(), where);
       } else {
         field = value.as<T>();
       }
@@ -95,8 +111,27 @@ struct Reader {
 int SamplingPlannerConfig::horizon_steps() const {
   return static_cast<int>(std::lround(sampling.horizon_s / sampling.dt_s));
 }
-int SamplingPlannerConfig::primary_count() const {
-  return sampling.lateral_offsets * (sampling.velocity_samples + (sampling.include_current_speed ? 1 : 0));
+int SamplingPlannerConfig::lateral_count() const {
+  return sampling.lateral_offsets + (sampling.goal_lateral_target ? 1 : 0);
+}
+int SamplingPlannerConfig::longitudinal_count() const {
+  return sampling.velocity_samples + (sampling.include_current_speed ? 1 : 0) + sampling.short_velocity_samples +
+         sampling.position_targets;
+}
+int SamplingPlannerConfig::primary_count() const { return lateral_count() * longitudinal_count(); }
+
+SamplingPlannerConfig sampling_planner_preset(std::string_view name) {
+  SamplingPlannerConfig c;
+  if (name == "paper") return c;
+  if (name == "goal_directed") {
+    c.sampling.velocity_samples = 10;
+    c.sampling.short_velocity_samples = 4;
+    c.sampling.position_targets = 3;
+    c.sampling.goal_lateral_target = true;
+    c.cost.desired_speed = DesiredSpeedModel::arrive_in_window;
+    return c;
+  }
+  throw std::invalid_argument("sampling planner preset '" + std::string(name) + "': expected paper or goal_directed");
 }
 int SamplingPlannerConfig::emergency_count() const { return emergency.enabled ? 2 * emergency.lateral_targets : 0; }
 
@@ -137,13 +172,22 @@ void SamplingPlannerConfig::validate() const {
                              std::pair{"cost.k_risk", c.cost.k_risk}, std::pair{"cost.k_boundary", c.cost.k_boundary},
                              std::pair{"cost.k_target", c.cost.k_target},
                              std::pair{"cost.k_global_path", c.cost.k_global_path},
-                             std::pair{"cost.target_max_speed_mps", c.cost.target_max_speed_mps},
+                             std::pair{"cost.preferred_speed_mps", c.cost.preferred_speed_mps},
+                             std::pair{"cost.goal_braking_mps2", c.cost.goal_braking_mps2},
+                             std::pair{"cost.goal_position_margin_m", c.cost.goal_position_margin_m},
+                             std::pair{"cost.goal_velocity_lookahead_s", c.cost.goal_velocity_lookahead_s},
                              std::pair{"cost.no_goal_speed_mps", c.cost.no_goal_speed_mps},
                              std::pair{"cost.goal_lateral_lead_m", c.cost.goal_lateral_lead_m},
                              std::pair{"cost.goal_lateral_lead_s", c.cost.goal_lateral_lead_s},
                              std::pair{"cost.goal_lateral_margin_m", c.cost.goal_lateral_margin_m}}) {
     if (v < 0.0) fail(k, v, "must be >= 0");
   }
+  if (c.sampling.short_velocity_samples < 0)
+    fail("sampling.short_velocity_samples", c.sampling.short_velocity_samples, "must be >= 0");
+  if (c.sampling.position_targets < 0) fail("sampling.position_targets", c.sampling.position_targets, "must be >= 0");
+  if (!(c.sampling.short_end_time_s >= c.sampling.dt_s))
+    fail("sampling.short_end_time_s", c.sampling.short_end_time_s, "must be >= dt_s");
+  if (!(c.cost.goal_braking_mps2 > 0.0)) fail("cost.goal_braking_mps2", c.cost.goal_braking_mps2, "must be > 0");
   if (c.checks.boundary_group_steps < 1)
     fail("checks.boundary_group_steps", c.checks.boundary_group_steps, "must be >= 1");
   if (primary_count() + emergency_count() < 1) fail("sampling.lateral_offsets", c.sampling.lateral_offsets, "gives no candidate");
@@ -159,6 +203,14 @@ SamplingPlannerConfig sampling_planner_config_from_yaml(const YAML::Node& node_i
   if (!node_in.IsMap()) throw std::invalid_argument(source + ": sampling planner config must be a map");
   const YAML::Node node = node_in["sampling_planner"] ? node_in["sampling_planner"] : node_in;
   if (!node.IsMap()) throw std::invalid_argument(source + ": sampling_planner must be a map");
+  if (const YAML::Node preset = node["preset"]) {
+    if (!preset.IsScalar()) throw std::invalid_argument(source + ": preset must be a name (paper or goal_directed)");
+    try {
+      c = sampling_planner_preset(preset.Scalar());
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(source + ": " + e.what());
+    }
+  }
   // Known sections and keys, from the field table.
   std::set<std::string> known_sections, known_keys;
   visit_fields(c, [&](const char* section, const char* key, const auto&) {
@@ -167,6 +219,7 @@ SamplingPlannerConfig sampling_planner_config_from_yaml(const YAML::Node& node_i
   });
   for (const auto& sec : node) {
     const std::string name = sec.first.as<std::string>();
+    if (name == "preset") continue;
     if (known_sections.count(name) == 0) throw std::invalid_argument(source + ": unknown section '" + name + "'");
     if (sec.second.IsNull()) continue;
     if (!sec.second.IsMap()) throw std::invalid_argument(source + ": section '" + name + "' must be a map");
@@ -208,6 +261,8 @@ YAML::Node to_yaml(const SamplingPlannerConfig& config) {
   visit_fields(config, [&](const char* section, const char* key, const auto& v) {
     if constexpr (std::is_same_v<std::decay_t<decltype(v)>, core::CandidateTier>) {
       root[section][key] = std::string(core::to_string(v));
+    } else if constexpr (std::is_same_v<std::decay_t<decltype(v)>, DesiredSpeedModel>) {
+      root[section][key] = std::string(v == DesiredSpeedModel::window_middle ? "window_middle" : "arrive_in_window");
     } else {
       root[section][key] = v;
     }

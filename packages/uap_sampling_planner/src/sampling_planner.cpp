@@ -81,17 +81,16 @@ void SamplingPlanner::check_road_boundary(const core::PlanningContext& ctx) {
   const auto run_family = [&](std::size_t m) {
     boundary.run(candidates_, headings_, stride, std::span<int>(family_.data(), m), off_road_);
   };
-  const std::size_t nv = generator_.last_end_velocities().size();
+  const std::size_t nv = generator_.longitudinal_count();
   const std::size_t nl = generator_.lateral_targets().size();
   for (std::size_t i = 0; i < nl; ++i) {
     std::size_t m = 0;
     for (std::size_t j = 0; j < nv; ++j) {
       const std::size_t c = i * nv + j;
       if (details_.info[c].rejection != Rejection::none) continue;
-      // insertion by end speed (at most 15 entries)
+      // insertion by the arc length reached at the horizon (at most a few dozen entries)
       std::size_t pos = m++;
-      while (pos > 0 && details_.info[static_cast<std::size_t>(family_[pos - 1])].end_speed_mps >
-                            details_.info[c].end_speed_mps) {
+      while (pos > 0 && details_.info[static_cast<std::size_t>(family_[pos - 1])].end_s_m > details_.info[c].end_s_m) {
         family_[pos] = family_[pos - 1];
         --pos;
       }
@@ -321,13 +320,18 @@ core::PlanResult SamplingPlanner::plan(const core::PlanningContext& ctx) {
   last_t_ = ctx.ego.t_s;
   const FrenetStart start = FrenetStart::from(fs);
   details_.low_speed = start.s_dot < config_.sampling.low_speed_threshold_mps;
-  details_.desired_speed_mps =
-      desired_speed(ctx.goal, fs.s, std::max(fs.s_dot, 0.0), ctx.ego.t_s, config_.sampling.horizon_s, config_.cost);
+  const double v_limit = config_.feasibility.max_speed_mps > 0.0
+                             ? std::min(config_.feasibility.max_speed_mps, ctx.vehicle.v_max_mps)
+                             : ctx.vehicle.v_max_mps;
+  const double v_now = std::max(fs.s_dot, 0.0);
+  static const core::PlanningGoal kNoGoal;
+  details_.target = select_goal_target(ctx.goal != nullptr ? *ctx.goal : kNoGoal, fs.s, v_now, ctx.ego.t_s, v_limit, ctx.vehicle.a_max_mps2, config_.cost);
+  details_.desired_speed_mps = desired_speed(details_.target, fs.s, v_now, ctx.ego.t_s, v_limit, config_.cost);
 
   // 1. Candidates.
   // Feasibility is checked per step while converting (the generator stops at an infeasible step).
   const FeasibilityLimits limits = FeasibilityLimits::from(ctx.vehicle, config_.feasibility);
-  generator_.generate(*ctx.reference, start, ctx.ego, ctx.vehicle, ctx.goal, candidates_, details_.info, &limits,
+  generator_.generate(*ctx.reference, start, ctx.ego, ctx.vehicle, details_.target, candidates_, details_.info, &limits,
                       &headings_);
   result.timings.candidates_ms = ms_since(t_start);
 

@@ -19,7 +19,7 @@ struct Generated {
 };
 
 Generated generate(const core::ReferencePath& ref, const core::State& ego, const SamplingPlannerConfig& cfg = {},
-                   const core::PlanningGoal& goal = {}) {
+                   const GoalTarget& goal = {}) {
   CandidateGenerator gen(cfg);
   Generated g;
   const FrenetStart start = FrenetStart::from(ref.to_frenet(ego));
@@ -42,17 +42,16 @@ core::State ego_at(double x, double y, double yaw, double v) {
 TEST(EndVelocities, RangeFromTheFactsFileWithCurrentSpeed) {
   std::vector<double> v;
   const SamplingConfig cfg;
-  end_velocities(10.0, {}, 50.8, 11.5, cfg, v);
+  end_velocities(10.0, std::nullopt, 50.8, 11.5, cfg.horizon_s, cfg.velocity_samples, cfg.include_current_speed, v);
   ASSERT_EQ(v.size(), 15u);
   EXPECT_DOUBLE_EQ(v.front(), 0.01);                    // max(0.01, 10 - 11.5 * 3)
   EXPECT_DOUBLE_EQ(v[13], 10.0 + 0.5 * 11.5 * 3.0);   // min(v + a/2 T, v_max)
   EXPECT_DOUBLE_EQ(v.back(), 10.0);                     // the current speed
-  end_velocities(49.0, {}, 50.8, 11.5, cfg, v);
+  end_velocities(49.0, std::nullopt, 50.8, 11.5, cfg.horizon_s, cfg.velocity_samples, cfg.include_current_speed, v);
   EXPECT_DOUBLE_EQ(v[13], 50.8);
   EXPECT_DOUBLE_EQ(v.front(), 49.0 - 34.5);
-  core::PlanningGoal goal;
-  goal.velocity = core::Interval{5.0, 60.0};
-  end_velocities(40.0, goal, 50.8, 2.0, cfg, v);  // a goal interval widens the range
+  end_velocities(40.0, core::Interval{5.0, 60.0}, 50.8, 2.0, cfg.horizon_s, cfg.velocity_samples, cfg.include_current_speed,
+                 v);  // a goal interval widens the range
   EXPECT_DOUBLE_EQ(v.front(), 5.0);
   EXPECT_DOUBLE_EQ(v[13], 50.8);
 }

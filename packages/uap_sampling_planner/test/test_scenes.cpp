@@ -48,8 +48,14 @@ core::PlanningContext context_of(const Scene& scene, const core::PredictionSet& 
   ctx.drivable = &scene.drivable;
   ctx.predictions = &pred;
   ctx.risk = &risk;
-  ctx.goal = scene.goal;
+  ctx.goal = &scene.goal;
   return ctx;
+}
+
+/// A goal band on the scene's path: arc lengths [s_lo, s_hi], offsets [d_lo, d_hi], window [t_lo, t_hi] s.
+core::PlanningGoal band(const Scene& scene, double s_lo, double s_hi, double t_lo, double t_hi, double d_lo = -1.75,
+                        double d_hi = 1.75) {
+  return core::PlanningGoal::on_path(scene.reference, s_lo, s_hi, d_lo, d_hi, t_lo, t_hi);
 }
 
 /// Two lanes, a car stopped 30 m ahead in the ego's lane, a goal 200 m on in [10, 20] s.
@@ -57,8 +63,7 @@ Scene stopped_car_scene() {
   Scene scene;
   scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
   scene.obstacles = {{1, 30.0, 0.0, 0.0, 0.0}};
-  scene.goal.s_goal_m = 200.0;
-  scene.goal.time_s = {10.0, 20.0};
+  scene.goal = band(scene, 200.0, 210.0, 10.0, 20.0);
   return scene;
 }
 
@@ -72,7 +77,8 @@ LoopRun simulate(SamplingPlanner& planner, const Scene& scene, core::State ego, 
     const core::PredictionSet pred = testing::predictions(scene.obstacles, ego.t_s, planner.config().horizon_steps());
     const core::PlanResult plan = planner.plan(context_of(scene, pred, risk, ego));
     EXPECT_EQ(plan.trajectory.states.size(), 31u);
-    EXPECT_EQ(plan.candidates.size(), 241u);
+    EXPECT_EQ(plan.candidates.size(),
+              static_cast<std::size_t>(planner.config().primary_count() + planner.config().emergency_count()));
     run.status.push_back(plan.status);
     ego = plan.trajectory.states.at(1);
     run.executed.push_back(ego);
@@ -97,8 +103,7 @@ TEST(Scenes, ObstacleStoppedInTheLaneOnATwoLaneRoadIsPassedOrStoppedFor) {
   Scene scene;
   scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);  // ego lane + a left lane
   scene.obstacles = {{1, 60.0, 0.0, 0.0, 0.0}};
-  scene.goal.s_goal_m = 220.0;
-  scene.goal.time_s = {14.0, 22.0};
+  scene.goal = band(scene, 220.0, 230.0, 14.0, 22.0);
   SamplingPlanner planner;
   const LoopRun run = simulate(planner, scene, start_state(0.0, 12.0), 120, [](const core::State&) { return false; });
   EXPECT_FALSE(run.collided);
@@ -120,8 +125,7 @@ TEST(Scenes, ObstacleStoppedInTheOnlyLaneMakesTheEgoStopWithoutCollision) {
   Scene scene;
   scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 1.75);
   scene.obstacles = {{1, 60.0, 0.0, 0.0, 0.0}};
-  scene.goal.s_goal_m = 220.0;
-  scene.goal.time_s = {14.0, 22.0};
+  scene.goal = band(scene, 220.0, 230.0, 14.0, 22.0);
   SamplingPlanner planner;
   const LoopRun run = simulate(planner, scene, start_state(0.0, 12.0), 120, [](const core::State&) { return false; });
   EXPECT_FALSE(run.collided);
@@ -132,51 +136,128 @@ TEST(Scenes, ObstacleStoppedInTheOnlyLaneMakesTheEgoStopWithoutCollision) {
   std::cout << "[scene] one lane: final x=" << last.x << " v=" << last.v << "\n";
 }
 
-TEST(Scenes, EmptyRoadReachesTheGoalInItsWindowAtALegalSpeed) {
+/// Closed loop until the scene's goal is reached (CommonRoad check at each executed step) or
+/// `steps` steps have passed; returns the step it was reached at (-1: not reached).
+struct GoalRun {
+  LoopRun run;
+  int reached_step = -1;
+  int goal_index = -1;
+};
+GoalRun run_to_goal(SamplingPlanner& planner, const Scene& scene, const core::State& ego, int steps) {
+  GoalRun g;
+  int step = 0;
+  g.run = simulate(planner, scene, ego, steps, [&](const core::State& s) {
+    const core::GoalCheck c = scene.goal.check(s, step);
+    if (c.reached) {
+      g.reached_step = step;
+      g.goal_index = c.goal_index;
+      return true;
+    }
+    ++step;
+    return false;
+  });
+  return g;
+}
+
+/// The goal-aware scenes hold for both lattice presets.
+class GoalScenes : public ::testing::TestWithParam<std::string> {
+ protected:
+  SamplingPlanner planner{sampling_planner_preset(GetParam())};
+};
+INSTANTIATE_TEST_SUITE_P(Presets, GoalScenes, ::testing::Values("paper", "goal_directed"));
+
+TEST_P(GoalScenes, EmptyRoadReachesTheGoalInItsWindowAtALegalSpeed) {
   Scene scene;
   scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
-  scene.goal.s_goal_m = 150.0;  // x = 130
-  scene.goal.time_s = {8.0, 14.0};
-  scene.goal.velocity = core::Interval{8.0, 16.0};
-  SamplingPlanner planner;
-  const LoopRun run = simulate(planner, scene, start_state(0.0, 5.0), 300,
-                           [](const core::State& s) { return s.x + 20.0 >= 150.0; });
-  const core::State& last = run.executed.back();
-  ASSERT_GE(last.x + 20.0, 150.0) << "goal not reached";
-  EXPECT_GE(last.t_s, 8.0 - 1e-9);
-  EXPECT_LE(last.t_s, 14.0 + 1e-9);
-  EXPECT_GE(last.v, 8.0);
-  EXPECT_LE(last.v, 16.0);
-  for (const auto& s : run.executed) {
+  scene.goal = band(scene, 150.0, 156.0, 8.0, 14.0);  // x in [130, 136]
+  scene.goal.states[0].velocity = core::Interval{8.0, 16.0};
+  const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 5.0), 300);
+  ASSERT_GE(g.reached_step, 80) << "goal not reached in its window";
+  EXPECT_LE(g.reached_step, 140);
+  for (const auto& s : g.run.executed) {
     EXPECT_LE(s.v, scene.vehicle.v_max_mps);
     EXPECT_GE(s.v, 0.0);
     EXPECT_LE(std::abs(s.y), 1.75 - 0.5 * scene.vehicle.width_m + 1e-6);
   }
-  EXPECT_EQ(count(run, core::PlanStatus::ok), static_cast<int>(run.status.size()));
-  std::cout << "[scene] empty road: goal at t=" << last.t_s << " s, v=" << last.v << " m/s\n";
+  EXPECT_EQ(count(g.run, core::PlanStatus::ok), static_cast<int>(g.run.status.size()));
 }
 
-TEST(Scenes, AGoalBesideThePathIsEnteredLaterally) {
+TEST_P(GoalScenes, AGoalBesideThePathIsEnteredLaterally) {
   // Two lanes (y in [-1.75, 5.25]); the reference path runs along the right one (y = 0) and the
   // goal region covers only the left lane's centre, y in [2.8, 4.2], around x = 130.
   Scene scene;
   scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
-  scene.goal.s_goal_m = 150.0;  // x = 130
-  scene.goal.time_s = {8.0, 14.0};
-  scene.goal.lateral_m = core::Interval{2.8, 4.2};
-  SamplingPlanner planner;
-  const LoopRun run = simulate(planner, scene, start_state(0.0, 12.0), 300,
-                               [](const core::State& s) { return s.x + 20.0 >= 150.0; });
-  const core::State& last = run.executed.back();
-  ASSERT_GE(last.x + 20.0, 150.0) << "goal not reached";
-  EXPECT_GE(last.y, 2.8);
-  EXPECT_LE(last.y, 4.2);
-  // Without the lateral range the planner keeps to the path: the same run ends in the right lane.
-  scene.goal.lateral_m.reset();
-  SamplingPlanner plain;
-  const LoopRun straight = simulate(plain, scene, start_state(0.0, 12.0), 300,
-                                    [](const core::State& s) { return s.x + 20.0 >= 150.0; });
-  EXPECT_LT(std::abs(straight.executed.back().y), 0.5);
+  scene.goal = band(scene, 147.0, 153.0, 8.0, 14.0, 2.8, 4.2);
+  const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 12.0), 300);
+  ASSERT_GE(g.reached_step, 0) << "goal not reached; final y " << g.run.executed.back().y;
+  // A goal across the path: the planner keeps to the path (the right lane).
+  scene.goal = band(scene, 147.0, 153.0, 8.0, 14.0);
+  SamplingPlanner plain(planner.config());
+  const GoalRun straight = run_to_goal(plain, scene, start_state(0.0, 12.0), 300);
+  ASSERT_GE(straight.reached_step, 0);
+  EXPECT_LT(std::abs(straight.run.executed.back().y), 0.5);
+}
+
+TEST_P(GoalScenes, SmallRectangleWithAnOrientationIntervalAndATwoStepWindow) {
+  // A 3 m x 2 m rectangle 60 m ahead, heading within +-0.1 rad, reachable only at steps 100-101
+  // (10.0-10.1 s): at the ego's 8 m/s it would be there at 7.5 s, so it must arrive slower.
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 1.75);
+  core::GoalState gs;
+  gs.step_lo = 100;
+  gs.step_hi = 101;
+  gs.areas.push_back(core::GoalArea::from_polygon({{58.5, -1.0}, {61.5, -1.0}, {61.5, 1.0}, {58.5, 1.0}}));
+  gs.orientation = core::Interval{-0.1, 0.1};
+  scene.goal.states = {gs};
+  scene.goal.project(scene.reference);
+  const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 8.0), 200);
+  EXPECT_GE(g.reached_step, 100) << "final x " << g.run.executed.back().x << " t " << g.run.executed.back().t_s;
+  EXPECT_LE(g.reached_step, 101);
+}
+
+TEST_P(GoalScenes, ALaneletGoalOpeningTenSecondsLaterMakesTheEgoSlowAndHold) {
+  // A 20 m stretch 40 m ahead, open only in [10, 11] s: the ego (10 m/s) must slow, hold in it
+  // and still be inside when the window opens.
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 1.75);
+  scene.goal = band(scene, 60.0, 80.0, 10.0, 11.0);
+  const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 10.0), 200);
+  EXPECT_GE(g.reached_step, 100) << "final x " << g.run.executed.back().x;
+  EXPECT_LE(g.reached_step, 110);
+}
+
+TEST_P(GoalScenes, AGoalInTheAdjacentLaneFortyMetresAheadNeedsALaneChangeInTime) {
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
+  scene.goal = band(scene, 60.0, 70.0, 0.0, 6.0, 1.75, 5.25);  // x in [40, 50], the left lane
+  const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 10.0), 100);
+  ASSERT_GE(g.reached_step, 0) << "final x " << g.run.executed.back().x << " y " << g.run.executed.back().y;
+  EXPECT_LE(g.reached_step, 60);
+}
+
+TEST_P(GoalScenes, AStoppingGoalIsReachedAtStandstill) {
+  // Velocity interval [0, 0.5] m/s inside a 10 m stretch 60 m ahead.
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 1.75);
+  scene.goal = band(scene, 80.0, 90.0, 0.0, 30.0);
+  scene.goal.states[0].velocity = core::Interval{0.0, 0.5};
+  const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 10.0), 300);
+  ASSERT_GE(g.reached_step, 0) << "final x " << g.run.executed.back().x << " v " << g.run.executed.back().v;
+  EXPECT_LE(g.run.executed.back().v, 0.5);
+}
+
+TEST_P(GoalScenes, OnlyTheSecondGoalStateIsReachable) {
+  // Goal state 1: 200 m ahead within 2 s (out of reach); goal state 2: 80-90 m ahead in [6, 12] s.
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 1.75);
+  const core::PlanningGoal first = band(scene, 220.0, 225.0, 1.0, 2.0);
+  const core::PlanningGoal second = band(scene, 100.0, 110.0, 6.0, 12.0);
+  scene.goal.states = {first.states[0], second.states[0]};
+  const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 10.0), 200);
+  ASSERT_GE(g.reached_step, 60);
+  EXPECT_LE(g.reached_step, 120);
+  EXPECT_EQ(g.goal_index, 1);
+  EXPECT_EQ(planner.last_details().target.goal_index, 1);
 }
 
 TEST(Scenes, RoadNarrowerThanTheCarGivesAnEmergencyTrajectory) {
@@ -266,8 +347,8 @@ TEST(Planner, LazyRiskSelectsWhatEvaluatingEveryCandidateSelects) {
       const double v = u(rng) < 0.3 ? 0.0 : (u(rng) < 0.5 ? -8.0 : 4.0 + 6.0 * u(rng));
       scene.obstacles.push_back({i + 1, 10.0 + 50.0 * u(rng), lane, v < 0.0 ? std::numbers::pi : 0.0, std::abs(v)});
     }
-    scene.goal.s_goal_m = 150.0 + 100.0 * u(rng);
-    scene.goal.time_s = {8.0, 16.0};
+    const double s_goal = 150.0 + 100.0 * u(rng);
+    scene.goal = band(scene, s_goal, s_goal + 10.0, 8.0, 16.0);
     core::State ego = start_state(0.0, 3.0 + 12.0 * u(rng));
     ego.y = 0.6 * (u(rng) - 0.5);
     const core::PredictionSet pred = testing::predictions(scene.obstacles, 0.0, 30);

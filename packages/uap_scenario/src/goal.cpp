@@ -1,54 +1,85 @@
-// CommonRoad goal check: a goal state is reached when every field it gives holds.
+// CommonRoad goal: the scenario's goal states as one core::PlanningGoal.
 #include "uap_scenario/goal.hpp"
 
-#include "planar.hpp"
+#include "uap_core/occupancy.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <numbers>
+#include <stdexcept>
 
 namespace uap::scenario {
 namespace {
 
-// Is some angle yaw + 2*pi*k inside [lo, hi]?
-bool orientation_in(const RealInterval& iv, double yaw) {
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  if (iv.hi - iv.lo >= kTwoPi) return true;
-  const double shifted = iv.lo + std::fmod(std::fmod(yaw - iv.lo, kTwoPi) + kTwoPi, kTwoPi);
-  return shifted <= iv.hi + 1e-12;
-}
+bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
-bool position_in(const Scenario& sc, const GoalPosition& pos, const Vec2& p) {
-  for (const Shape& s : pos.shapes) {
-    if (detail::point_in_shape(s, p)) return true;
+core::GoalArea area_of(const Shape& shape, const std::string& where) {
+  if (const auto* c = std::get_if<Circle>(&shape)) {
+    if (!(c->radius > 0.0) || !std::isfinite(c->radius) || !finite(c->center)) {
+      throw std::invalid_argument(where + ": circle with radius " + std::to_string(c->radius) + " (must be > 0 and finite)");
+    }
+    return core::GoalArea::circle(c->center, c->radius);
   }
-  for (const int id : pos.lanelets) {
-    const auto it = sc.lanelets.find(id);
-    if (it != sc.lanelets.end() && detail::point_in_lanelet(it->second, p)) return true;
+  if (const auto* r = std::get_if<Rectangle>(&shape)) {
+    if (!(r->length > 0.0) || !(r->width > 0.0) || !std::isfinite(r->length) || !std::isfinite(r->width) ||
+        !std::isfinite(r->orientation) || !finite(r->center)) {
+      throw std::invalid_argument(where + ": rectangle " + std::to_string(r->length) + " x " + std::to_string(r->width) +
+                                  " (sides must be > 0 and finite)");
+    }
+  } else {
+    const auto& pts = std::get<Polygon>(shape).points;
+    if (pts.size() < 3) throw std::invalid_argument(where + ": polygon with " + std::to_string(pts.size()) + " points (needs >= 3)");
+    for (const Vec2& p : pts) {
+      if (!finite(p)) throw std::invalid_argument(where + ": polygon point is not finite");
+    }
   }
-  return false;
+  return core::GoalArea::from_polygon(shape_polygon(shape, Vec2::Zero(), 0.0));
 }
 
 }  // namespace
 
+core::PlanningGoal planning_goal(const Scenario& sc, const PlanningProblem& problem) {
+  core::PlanningGoal goal;
+  goal.dt_s = sc.dt;
+  goal.planning_problem_id = problem.id;
+  for (std::size_t i = 0; i < problem.goals.size(); ++i) {
+    const GoalState& gs = problem.goals[i];
+    const std::string where = "scenario " + sc.benchmark_id + ", planning problem " + std::to_string(problem.id) +
+                              ", goal state " + std::to_string(i + 1);
+    if (gs.time_step.hi < gs.time_step.lo) {
+      throw std::invalid_argument(where + ": <time> interval [" + std::to_string(gs.time_step.lo) + ", " +
+                                  std::to_string(gs.time_step.hi) + "] is empty");
+    }
+    core::GoalState g;
+    g.step_lo = gs.time_step.lo;
+    g.step_hi = gs.time_step.hi;
+    if (gs.velocity) {
+      if (!(gs.velocity->hi >= gs.velocity->lo)) throw std::invalid_argument(where + ": <velocity> interval is empty or NaN");
+      g.velocity = core::Interval{gs.velocity->lo, gs.velocity->hi};
+    }
+    if (gs.orientation) {
+      if (!(gs.orientation->hi >= gs.orientation->lo)) throw std::invalid_argument(where + ": <orientation> interval is empty or NaN");
+      g.orientation = core::Interval{gs.orientation->lo, gs.orientation->hi};
+    }
+    if (gs.position) {
+      for (std::size_t k = 0; k < gs.position->shapes.size(); ++k) {
+        g.areas.push_back(area_of(gs.position->shapes[k], where + ", <position> shape " + std::to_string(k + 1)));
+      }
+      for (const int id : gs.position->lanelets) {
+        const auto it = sc.lanelets.find(id);
+        if (it == sc.lanelets.end()) {
+          throw std::invalid_argument(where + ": <position> references lanelet " + std::to_string(id) +
+                                      ", which the lanelet network does not hold");
+        }
+        g.areas.push_back(core::GoalArea::from_polygon(core::lanelet_polygon(it->second.left_bound, it->second.right_bound), id));
+      }
+    }
+    goal.states.push_back(std::move(g));
+  }
+  return goal;
+}
+
 GoalCheck check_goal(const Scenario& scenario, const PlanningProblem& problem, const core::State& ego,
                      int time_step) {
-  GoalCheck out;
-  const Vec2 p(ego.x, ego.y);
-  for (std::size_t i = 0; i < problem.goals.size(); ++i) {
-    const GoalState& g = problem.goals[i];
-    const bool place = (!g.position || position_in(scenario, *g.position, p)) &&
-                       (!g.velocity || g.velocity->contains(ego.v)) &&
-                       (!g.orientation || orientation_in(*g.orientation, ego.yaw));
-    if (!place) continue;
-    out.position_ok = true;
-    if (g.time_step.contains(time_step)) {
-      out.reached = true;
-      out.goal_index = static_cast<int>(i);
-      return out;
-    }
-  }
-  return out;
+  return planning_goal(scenario, problem).check(ego, time_step);
 }
 
 std::vector<std::string> goal_kinds(const Scenario& scenario) {

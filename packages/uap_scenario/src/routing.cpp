@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <functional>
 #include <limits>
 #include <map>
@@ -215,6 +216,65 @@ void append(std::vector<Vec2>& line, const std::vector<Vec2>& part) {
   }
 }
 
+// The lanelets before each lane change replaced by their neighbours in the target lane, back as far
+// as the target lane's predecessors are neighbours of the route's lanelets.
+std::vector<int> early_lane_changes(const Graph& g, std::vector<int> seq) {
+  for (int i = static_cast<int>(seq.size()) - 2; i >= 0; --i) {
+    if (!g.lateral(seq[i], seq[i + 1])) continue;
+    std::vector<int> moved;  // replacements for seq[j], j = i-1 down to `stop`
+    int cur = seq[i + 1];
+    int j = i - 1;
+    for (; j >= 0; --j) {
+      int found = -1;
+      for (const auto& [id, l] : g.scenario.lanelets) {
+        const bool pred = std::find(l.successors.begin(), l.successors.end(), cur) != l.successors.end();
+        if (pred && (id == seq[j] || g.lateral(seq[j], id))) {
+          found = id;
+          break;
+        }
+      }
+      if (found < 0) break;
+      moved.push_back(found);
+      cur = found;
+    }
+    // seq[0..j] stay, then the change seq[j] -> moved.back() (when j >= 0), then the target lane.
+    std::vector<int> out(seq.begin(), seq.begin() + (j + 1));
+    out.insert(out.end(), moved.rbegin(), moved.rend());
+    out.insert(out.end(), seq.begin() + i + 1, seq.end());
+    seq = std::move(out);
+    i = std::min<int>(i, static_cast<int>(seq.size()) - 1);
+  }
+  return seq;
+}
+
+// Successors past the last lanelet (the straightest continuation) for at least `length_m`.
+void extend_beyond(const Graph& g, std::vector<int>& seq, double length_m) {
+  double extra = 0.0;
+  std::set<int> on(seq.begin(), seq.end());
+  while (extra < length_m && !seq.empty()) {
+    const auto& last = g.nodes.at(seq.back()).center;
+    if (last.size() < 2) break;
+    const double h_end = std::atan2((last.back() - last[last.size() - 2]).y(), (last.back() - last[last.size() - 2]).x());
+    int best = -1;
+    double best_turn = 1e9;
+    for (const int s : g.scenario.lanelet(seq.back()).successors) {
+      if (!g.nodes.contains(s) || on.contains(s)) continue;
+      const auto& c = g.nodes.at(s).center;
+      if (c.size() < 2) continue;
+      const Vec2 d = c.back() - c.front();
+      const double turn = std::abs(std::remainder(std::atan2(d.y(), d.x()) - h_end, 2.0 * std::numbers::pi));
+      if (turn < best_turn) {
+        best_turn = turn;
+        best = s;
+      }
+    }
+    if (best < 0) break;
+    seq.push_back(best);
+    on.insert(best);
+    extra += g.nodes.at(best).length;
+  }
+}
+
 Route make_route(const Graph& g, std::vector<int> lanelets) {
   Route r;
   r.lanelets = std::move(lanelets);
@@ -296,7 +356,11 @@ std::optional<Route> find_route(const Scenario& scenario, const PlanningProblem&
   }
   if (!targets.empty()) {
     std::vector<int> path = shortest(g, starts, targets, options);
-    if (!path.empty()) return make_route(g, std::move(path));
+    if (!path.empty()) {
+      if (options.early_lane_change) path = early_lane_changes(g, std::move(path));
+      extend_beyond(g, path, options.extend_beyond_goal_m);
+      return make_route(g, std::move(path));
+    }
   }
   if (time_only) {
     std::vector<int> path = longest_chain(g, starts, options);

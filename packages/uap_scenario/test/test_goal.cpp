@@ -153,6 +153,51 @@ TEST(Goal, FixturesFromFiles) {
   EXPECT_TRUE(check_goal(s20, s20.planning_problems[1], ego(-500, 0), 50).reached);  // time only
 }
 
+TEST(Goal, PlanningGoalCarriesEveryGoalStateShapeAndLanelet) {
+  GoalState a;
+  a.time_step = {5, 9};
+  a.position = GoalPosition{{Rectangle{4.0, 2.0, 0.0, Vec2(50, 2)}, Circle{1.0, Vec2(80, 2)}}, {1}};
+  a.velocity = RealInterval{1.0, 3.0};
+  a.orientation = RealInterval{-0.2, 0.2};
+  GoalState b;
+  b.time_step = {20, 30};
+  Scenario sc = one_goal(a);
+  sc.planning_problems[0].goals.push_back(b);
+  const core::PlanningGoal g = planning_goal(sc, sc.planning_problems[0]);
+  ASSERT_EQ(g.states.size(), 2u);
+  EXPECT_EQ(g.planning_problem_id, 2);
+  ASSERT_EQ(g.states[0].areas.size(), 3u);  // rectangle, circle, lanelet 1's outline
+  EXPECT_EQ(g.states[0].areas[2].lanelet_id, 1);
+  EXPECT_EQ(g.states[0].step_lo, 5);
+  EXPECT_EQ(g.states[1].step_hi, 30);
+  EXPECT_TRUE(g.states[0].velocity && g.states[0].orientation);
+  EXPECT_TRUE(g.states[1].areas.empty());  // time only
+  // the check reads the same object: the second goal state holds anywhere at step 25
+  EXPECT_EQ(g.check(ego(10, 1), 25).goal_index, 1);
+  EXPECT_EQ(check_goal(sc, sc.planning_problems[0], ego(10, 1), 25).goal_index, 1);
+}
+
+TEST(Goal, BadGoalsAreRejectedNamingTheElement) {
+  GoalState g;
+  g.time_step = {0, 10};
+  g.position = GoalPosition{{}, {77}};
+  Scenario sc = one_goal(g);
+  sc.benchmark_id = "ZAM_Test-1";
+  try {
+    (void)planning_goal(sc, sc.planning_problems[0]);
+    FAIL() << "no error for a missing lanelet";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ZAM_Test-1, planning problem 2, goal state 1: <position> references lanelet 77"),
+              std::string::npos)
+        << e.what();
+  }
+  sc.planning_problems[0].goals[0].position = GoalPosition{{Circle{-1.0, Vec2(0, 0)}}, {}};
+  EXPECT_THROW((void)planning_goal(sc, sc.planning_problems[0]), std::invalid_argument);
+  sc.planning_problems[0].goals[0].position.reset();
+  sc.planning_problems[0].goals[0].time_step = {10, 5};
+  EXPECT_THROW((void)planning_goal(sc, sc.planning_problems[0]), std::invalid_argument);
+}
+
 TEST(Goal, Kinds) {
   EXPECT_EQ(goal_kinds(read_scenario(kData + "/v2017a.xml")),
             (std::vector<std::string>{"position", "time", "orientation"}));

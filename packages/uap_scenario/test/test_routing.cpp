@@ -96,9 +96,24 @@ TEST(Routing, SameLaneNeedsNoLaneChange) {
   }
 }
 
+TEST(Routing, ALaneChangeIsMovedToTheStartWhereTheTargetLaneRunsBesideTheRoute) {
+  // The target lane runs beside the whole route: the reference runs in it from the start and the
+  // planner's lateral candidates choose when to change.
+  const Scenario sc = two_lanes();
+  RoutingOptions early;
+  early.early_lane_change = true;
+  const auto r = find_route(sc, problem(Vec2(5, 1.75), {lanelet_goal({13})}), early);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->lanelets, (std::vector<int>{11, 12, 13}));
+  EXPECT_EQ(lane_changes(sc, *r), 0);
+  EXPECT_NEAR(r->center_line.front().y(), 1.75 + kLane, 1e-12);
+}
+
 TEST(Routing, LaneChangeIsBlendedOverTheLanelet) {
   const Scenario sc = two_lanes();
-  const auto r = find_route(sc, problem(Vec2(5, 1.75), {lanelet_goal({13})}));
+  RoutingOptions opt;
+  opt.early_lane_change = false;
+  const auto r = find_route(sc, problem(Vec2(5, 1.75), {lanelet_goal({13})}), opt);
   ASSERT_TRUE(r);
   EXPECT_EQ(r->lanelets.size(), 4u);
   EXPECT_EQ(r->lanelets.front(), 1);
@@ -118,6 +133,16 @@ TEST(Routing, LaneChangeIsBlendedOverTheLanelet) {
   EXPECT_GT(path.length(), 140.0);
 }
 
+TEST(Routing, TheRouteRunsOnPastTheGoalLanelet) {
+  const Scenario sc = two_lanes();
+  const auto r = find_route(sc, problem(Vec2(5, 1.75), {lanelet_goal({2})}));
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->lanelets, (std::vector<int>{1, 2, 3}));  // 3 follows the goal lanelet 2
+  RoutingOptions opt;
+  opt.extend_beyond_goal_m = 0.0;
+  EXPECT_EQ(find_route(sc, problem(Vec2(5, 1.75), {lanelet_goal({2})}), opt)->lanelets, (std::vector<int>{1, 2}));
+}
+
 TEST(Routing, PenaltyAndOptions) {
   const Scenario sc = two_lanes();
   // the goal is reachable on either lane: staying in lane avoids the penalty
@@ -125,9 +150,18 @@ TEST(Routing, PenaltyAndOptions) {
   ASSERT_TRUE(r);
   EXPECT_EQ(lane_changes(sc, *r), 0);
   // a goal on the neighbour lanelet: one lane change, no travel
-  const auto side = find_route(sc, problem(Vec2(5, 1.75), {lanelet_goal({11})}));
+  // (the route then runs on past the goal lanelet: 11, 12, 13)
+  RoutingOptions early;
+  early.early_lane_change = true;
+  const auto side = find_route(sc, problem(Vec2(5, 1.75), {lanelet_goal({11})}), early);
   ASSERT_TRUE(side);
-  EXPECT_EQ(side->lanelets, (std::vector<int>{1, 11}));
+  EXPECT_EQ(side->lanelets.front(), 11);
+  RoutingOptions opt;
+  opt.early_lane_change = false;
+  opt.extend_beyond_goal_m = 0.0;
+  const auto blended = find_route(sc, problem(Vec2(5, 1.75), {lanelet_goal({11})}), opt);
+  ASSERT_TRUE(blended);
+  EXPECT_EQ(blended->lanelets, (std::vector<int>{1, 11}));
 }
 
 TEST(Routing, OppositeDirectionNeighboursAreNoLaneChange) {
@@ -147,7 +181,9 @@ TEST(Routing, SharedBoundCountsAsNeighbourWhenAdjacencyIsMissing) {
     l.adjacent_right.reset();
   }
   const PlanningProblem pp = problem(Vec2(5, 1.75), {lanelet_goal({13})});
-  const auto r = find_route(sc, pp);
+  RoutingOptions blended;
+  blended.early_lane_change = false;
+  const auto r = find_route(sc, pp, blended);
   ASSERT_TRUE(r);
   EXPECT_EQ(lane_changes(sc, *r), 1);
   RoutingOptions strict;

@@ -106,9 +106,19 @@ TEST(SharedScenarios, EveryFileLoadsMatchesIndexAndRoutes) {
     }
     for (const PlanningProblem& pp : sc.planning_problems) {
       ++problems;
+      // Every planning problem of the real suite routes and its goal builds: a failure here is a
+      // failure of the product on public data, not a note.
+      try {
+        (void)planning_goal(sc, pp);
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "goal of planning problem " << pp.id << ": " << e.what();
+      }
       const auto route = find_route(sc, pp);
+      // The one documented exception: its initial state lies 59 m from every lanelet (the closed
+      // loop skips it as an impossible start, docs/results.md).
+      const bool documented = name == "DEU_TestIntersectionInteract-3_1_T-1.xml";
       if (!route) {
-        std::cout << "  no route: " << name << " planning problem " << pp.id << "\n";
+        if (!documented) ADD_FAILURE() << "no route: planning problem " << pp.id;
         continue;
       }
       ++routed;

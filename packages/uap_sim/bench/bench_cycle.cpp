@@ -61,7 +61,8 @@ core::PredictionSet preds(int M, int K) {
   return p;
 }
 void run(benchmark::State& state, const char* model, int M, int K) {
-  planning::SamplingPlannerConfig cfg;
+  // range(0): copy the candidates into the result; range(1): the lattice preset (0 paper, 1 goal_directed).
+  planning::SamplingPlannerConfig cfg = planning::sampling_planner_preset(state.range(1) != 0 ? "goal_directed" : "paper");
   cfg.output.candidates = state.range(0) != 0;
   planning::SamplingPlanner planner(cfg);
   auto risk = risk::make_risk_model(model);
@@ -69,7 +70,8 @@ void run(benchmark::State& state, const char* model, int M, int K) {
   core::PlanningContext ctx;
   ctx.ego.x = R * std::cos(0.2); ctx.ego.y = R * std::sin(0.2); ctx.ego.yaw = 0.2 + std::numbers::pi / 2; ctx.ego.v = 12.0; ctx.ego.curvature = 1 / R;
   ctx.reference = &road().reference; ctx.drivable = &road().drivable; ctx.predictions = &p; ctx.risk = risk.get();
-  ctx.goal.s_goal_m = 150.0; ctx.goal.time_s = {10.0, 15.0};
+  static const core::PlanningGoal goal = core::PlanningGoal::on_path(road().reference, 150.0, 160.0, -1.75, 1.75, 10.0, 15.0);
+  ctx.goal = &goal;
   double g = 0, c = 0, r = 0;
   for (auto _ : state) {
     const auto res = planner.plan(ctx);
@@ -83,7 +85,7 @@ void run(benchmark::State& state, const char* model, int M, int K) {
 }
 void BM_Sau(benchmark::State& s) { run(s, "sau", 1, 1); }
 void BM_Comprehensive(benchmark::State& s) { run(s, "comprehensive_wR_avgR", 5, 4); }
-BENCHMARK(BM_Sau)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Comprehensive)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Sau)->Args({1, 0})->Args({0, 0})->Args({1, 1})->Args({0, 1})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Comprehensive)->Args({1, 0})->Args({0, 0})->Args({1, 1})->Args({0, 1})->Unit(benchmark::kMicrosecond);
 }
 BENCHMARK_MAIN();

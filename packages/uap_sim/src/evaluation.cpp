@@ -5,6 +5,8 @@
 #include "uap_sim/oracle.hpp"
 #include "uap_sim/solution.hpp"
 
+#include <pugixml.hpp>
+
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -158,20 +160,21 @@ struct Skipped : std::runtime_error {
 };
 }  // namespace
 
-ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, const std::string& planner,
-                            const PerceptionConfig& perception, std::vector<StepTime>* steps, SimulationResult* full,
-                            const StepObserver& observer, int record_plans_every, PredictionMemo* memo) {
+namespace {
+
+/// One planning problem of a read scenario.
+ScenarioResult run_problem(const scenario::Scenario& sc, const fs::path& file, const scenario::PlanningProblem& pp,
+                           const MethodSpec& method, const std::string& planner, const PerceptionConfig& perception,
+                           std::vector<StepTime>* steps, SimulationResult* full, const StepObserver& observer,
+                           int record_plans_every, PredictionMemo* memo, const fs::path& solutions_dir) {
   ScenarioResult r;
   r.file = file.filename().string();
-  r.scenario = file.stem().string();
+  r.scenario = sc.benchmark_id;
   r.method = method.name;
   r.planner = (!planner.empty() && !method.planner_fixed) ? planner : method.planner;
   r.perception = perception.name;
+  r.planning_problem = pp.id;
   try {
-    const scenario::Scenario sc = scenario::read_scenario(file);
-    r.scenario = sc.benchmark_id;
-    if (sc.planning_problems.empty()) throw Skipped(file.string() + ": no planning problem");
-    const scenario::PlanningProblem& pp = sc.planning_problems.front();
     MethodContext ctx{&sc, file, pp.id};
     MethodInstance inst = instantiate(method, ctx, planner);
     if (memo != nullptr && inst.predictor != nullptr) {
@@ -181,15 +184,22 @@ ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, cons
     config.record_plans_every = record_plans_every;
     config.risk_curves = full != nullptr || static_cast<bool>(observer);  // nothing else reads them
     ClosedLoop loop(sc, pp.id, config);
+    for (const std::string& n : loop.notes()) r.note += (r.note.empty() ? "" : "; ") + n;
     // A start no planner can change: the scenario is not a planning task for this product.
-    const ClosedLoop::Check start = loop.check(initial_ego_state(sc, pp), loop.first_step());
+    const core::State ego0 = initial_ego_state(sc, pp);
+    const ClosedLoop::Check start = loop.check(ego0, loop.first_step());
     if (start.collision) {
       throw Skipped(file.string() + ": the initial state already overlaps obstacle " + std::to_string(start.obstacle_id));
     }
-    if (start.off_road) throw Skipped(file.string() + ": the initial footprint already leaves the drivable area");
-    if (loop.reference() == nullptr && r.planner != "solution_replay") {
-      throw Skipped(file.string() + ": no route from the initial state to the goal (planning problem " +
-                    std::to_string(pp.id) + ")");
+    if (start.off_road) {
+      if (!loop.start_overhang_tolerated(ego0)) {
+        throw Skipped(file.string() + ": the initial footprint already leaves the drivable area (more than the rear "
+                      "overhang or " + std::to_string(static_cast<int>(ClosedLoop::kStartTolerance_m * 100)) + " cm)");
+      }
+      r.note += std::string(r.note.empty() ? "" : "; ") + "start accepted with the rear overhang off the map";
+    }
+    if (!loop.setup_error().empty() && r.planner != "solution_replay") {
+      throw Skipped(file.string() + ": planning problem " + std::to_string(pp.id) + ": " + loop.setup_error());
     }
     PerceptionConfig pc = perception;
     pc.seed = scenario_seed(perception.seed, sc.benchmark_id);
@@ -207,6 +217,11 @@ ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, cons
     r.steps = sim.planned_steps;
     r.plan_ms_mean = sim.plan_ms_mean;
     r.plan_ms_max = sim.plan_ms_max;
+    r.failure_cause = sim.failure_cause;
+    if (sim.outcome != Outcome::success) {
+      r.goal_distance_m = std::isfinite(sim.approach.distance_m) ? sim.approach.distance_m : -1.0;
+      r.goal_failed = sim.approach.failed;
+    }
     comfort(sim.driven, config.vehicle.wheelbase_m(), sc.dt, r.mean_abs_jerk_mps3, r.mean_abs_steering_rate_radps);
     std::map<std::string, int> reasons;
     for (const auto& st : sim.steps) {
@@ -221,6 +236,19 @@ ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, cons
         steps->push_back({r.scenario, r.method, r.planner, r.perception, s.step, s.plan_ms});
       }
     }
+    if (!solutions_dir.empty()) {
+      Solution sol;
+      sol.benchmark_id = sc.benchmark_id;
+      sol.planning_problem_id = pp.id;
+      sol.dt_s = sc.dt;
+      sol.trajectory = sim.driven;
+      sol.first_step = loop.first_step();
+      sol.processor = "uap " + r.method + " (" + r.planner + " planner, " + r.perception + " perception)";
+      sol.computation_time_s = 1e-3 * sim.plan_ms_mean * sim.planned_steps;
+      fs::create_directories(solutions_dir);
+      write_solution(sol, solutions_dir / (sc.benchmark_id + "_" + std::to_string(pp.id) + "_" + r.method + "_" +
+                                           r.planner + ".solution.xml"));
+    }
     if (full != nullptr) *full = std::move(sim);
   } catch (const Skipped& e) {
     r.outcome = "skipped";
@@ -230,6 +258,93 @@ ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, cons
     r.error = e.what();
   }
   return r;
+}
+
+ScenarioResult file_error(const fs::path& file, const MethodSpec& method, const std::string& planner,
+                          const PerceptionConfig& perception, const std::string& outcome, const std::string& error) {
+  ScenarioResult r;
+  r.file = file.filename().string();
+  r.scenario = file.stem().string();
+  r.method = method.name;
+  r.planner = (!planner.empty() && !method.planner_fixed) ? planner : method.planner;
+  r.perception = perception.name;
+  r.outcome = outcome;
+  r.error = error;
+  return r;
+}
+
+}  // namespace
+
+ScenarioResult evaluate_one(const fs::path& file, const MethodSpec& method, const std::string& planner,
+                            const PerceptionConfig& perception, std::vector<StepTime>* steps, SimulationResult* full,
+                            const StepObserver& observer, int record_plans_every, PredictionMemo* memo,
+                            int planning_problem) {
+  try {
+    const scenario::Scenario sc = scenario::read_scenario(file);
+    if (sc.planning_problems.empty()) {
+      return file_error(file, method, planner, perception, "skipped", file.string() + ": no planning problem");
+    }
+    const scenario::PlanningProblem* pp = &sc.planning_problems.front();
+    if (planning_problem >= 0) {
+      pp = nullptr;
+      for (const auto& p : sc.planning_problems) {
+        if (p.id == planning_problem) pp = &p;
+      }
+      if (pp == nullptr) {
+        return file_error(file, method, planner, perception, "error",
+                          file.string() + ": no planning problem " + std::to_string(planning_problem));
+      }
+    }
+    return run_problem(sc, file, *pp, method, planner, perception, steps, full, observer, record_plans_every, memo, {});
+  } catch (const std::exception& e) {
+    return file_error(file, method, planner, perception, "error", e.what());
+  }
+}
+
+std::vector<ScenarioResult> evaluate_file(const fs::path& file, const MethodSpec& method, const std::string& planner,
+                                          const PerceptionConfig& perception, std::vector<StepTime>* steps,
+                                          PredictionMemo* memo, int planning_problem, const fs::path& solutions_dir) {
+  std::vector<ScenarioResult> out;
+  try {
+    const scenario::Scenario sc = scenario::read_scenario(file);
+    if (sc.planning_problems.empty()) {
+      out.push_back(file_error(file, method, planner, perception, "skipped", file.string() + ": no planning problem"));
+      return out;
+    }
+    for (const auto& pp : sc.planning_problems) {
+      if (planning_problem >= 0 && pp.id != planning_problem) continue;
+      out.push_back(run_problem(sc, file, pp, method, planner, perception, steps, nullptr, {}, 0, memo, solutions_dir));
+    }
+    if (out.empty()) {
+      out.push_back(file_error(file, method, planner, perception, "error",
+                               file.string() + ": no planning problem " + std::to_string(planning_problem)));
+    }
+  } catch (const std::exception& e) {
+    out.push_back(file_error(file, method, planner, perception, "error", e.what()));
+  }
+  return out;
+}
+
+std::vector<fs::path> drop_duplicate_benchmarks(const std::vector<fs::path>& files, std::vector<std::string>* dropped) {
+  std::map<std::string, fs::path> first;
+  std::vector<fs::path> kept;
+  for (const fs::path& f : files) {
+    pugi::xml_document doc;
+    // Only the root element's attributes are needed: parse without the element bodies' text.
+    const pugi::xml_parse_result ok = doc.load_file(f.c_str(), pugi::parse_minimal);
+    const std::string id = ok ? doc.child("commonRoad").attribute("benchmarkID").as_string() : "";
+    if (id.empty()) {
+      kept.push_back(f);
+      continue;
+    }
+    const auto [it, inserted] = first.emplace(id, f);
+    if (inserted) {
+      kept.push_back(f);
+    } else if (dropped != nullptr) {
+      dropped->push_back(f.filename().string() + ": benchmark ID " + id + " duplicates " + it->second.filename().string());
+    }
+  }
+  return kept;
 }
 
 namespace {
@@ -258,7 +373,10 @@ EvaluationOutput evaluate(const EvaluationRequest& req, std::ostream& progress_o
     for (const auto& m : req.methods) runs.push_back({m, req.planner});
   }
   std::vector<MethodSpec> methods;
-  for (const auto& r : runs) methods.push_back(registry.spec(r.method));
+  for (const auto& r : runs) {
+    methods.push_back(registry.spec(r.method));
+    for (const auto& [k, v] : req.method_params) methods.back().params[k] = v;
+  }
   if (methods.empty()) throw std::invalid_argument("evaluate: no method given");
   const PerceptionConfig perception = perception_preset(req.perception);
 
@@ -279,8 +397,9 @@ EvaluationOutput evaluate(const EvaluationRequest& req, std::ostream& progress_o
       memo.clear();
       memo_scenario = t.scenario;
     }
-    results.push_back(evaluate_one(req.scenarios[t.scenario], methods[t.run], runs[t.run].planner, perception, &steps,
-                                   nullptr, {}, 0, req.share_predictions ? &memo : nullptr));
+    const auto rows = evaluate_file(req.scenarios[t.scenario], methods[t.run], runs[t.run].planner, perception, &steps,
+                                    req.share_predictions ? &memo : nullptr, req.planning_problem, req.solutions_dir);
+    results.insert(results.end(), rows.begin(), rows.end());
   };
 
   EvaluationOutput out;

@@ -78,6 +78,20 @@ class FixedCovariancePredictor final : public core::Predictor {
   std::unique_ptr<core::Predictor> inner_;
 };
 
+/// The sampling planner's config of a method: its `planner_config` YAML, else the lattice preset
+/// its `lattice` parameter names, else the product's default preset.
+planning::SamplingPlannerConfig sampling_config_of(const MethodSpec& spec) {
+  if (const auto it = spec.params.find("planner_config"); it != spec.params.end()) {
+    return planning::load_sampling_planner_config(resolve_config(it->second).string());
+  }
+  const auto it = spec.params.find("lattice");
+  try {
+    return planning::sampling_planner_preset(it != spec.params.end() ? it->second : std::string(kDefaultLattice));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("method " + spec.name + ": lattice: " + e.what());
+  }
+}
+
 Registries& registries() {
   static Registries r = [] {
     Registries x;
@@ -87,17 +101,11 @@ Registries& registries() {
     x.risks["none"] = [](const MethodSpec&, const MethodContext&) { return std::unique_ptr<core::RiskModel>(); };
     // The sampling planner (config: the method's `planner_config` YAML, else the defaults).
     x.planners["sampling"] = [](const MethodSpec& spec, const MethodContext&) -> std::unique_ptr<core::TrajectoryPlanner> {
-      if (const auto it = spec.params.find("planner_config"); it != spec.params.end()) {
-        return planning::make_sampling_planner_from_file(resolve_config(it->second).string());
-      }
-      return std::make_unique<planning::SamplingPlanner>();
+      return std::make_unique<planning::SamplingPlanner>(sampling_config_of(spec));
     };
     // Sampling + Ipopt refinement (config: `planner_config` and `refiner_config` YAML, else the defaults).
     x.planners["refined"] = [](const MethodSpec& spec, const MethodContext&) -> std::unique_ptr<core::TrajectoryPlanner> {
-      planning::SamplingPlannerConfig sampling;
-      if (const auto it = spec.params.find("planner_config"); it != spec.params.end()) {
-        sampling = planning::load_sampling_planner_config(resolve_config(it->second).string());
-      }
+      const planning::SamplingPlannerConfig sampling = sampling_config_of(spec);
       refiner::RefinerConfig refine;
       if (const auto it = spec.params.find("refiner_config"); it != spec.params.end()) {
         refine = refiner::load_refiner_config(resolve_config(it->second).string());

@@ -59,10 +59,15 @@ std::vector<std::string> parse_csv_line(const std::string& line) {
   return out;
 }
 
-const char* kResultHeader =
+// Rows written before planning problems and failure causes were recorded have the first 18 fields.
+const char* kResultHeaderV1 =
     "scenario,file,method,planner,perception,outcome,outcome_step,collision_obstacle,time_to_goal_s,"
     "mean_speed_mps,steps,plan_ms_mean,plan_ms_max,mean_abs_jerk_mps3,mean_abs_steering_rate_radps,fallback_steps,"
     "fallback_reasons,error";
+const char* kResultHeader =
+    "scenario,file,method,planner,perception,outcome,outcome_step,collision_obstacle,time_to_goal_s,"
+    "mean_speed_mps,steps,plan_ms_mean,plan_ms_max,mean_abs_jerk_mps3,mean_abs_steering_rate_radps,fallback_steps,"
+    "fallback_reasons,error,planning_problem,failure_cause,goal_distance_m,goal_failed,note";
 const char* kStepHeader = "scenario,method,planner,perception,step,plan_ms";
 
 double to_d(const std::string& s, const std::string& where) {
@@ -137,7 +142,7 @@ std::vector<Summary> summarize(const std::vector<ScenarioResult>& results, const
   };
   std::map<std::size_t, double> speed_sum, ttg_sum, jerk_sum, steer_sum;
   std::map<std::size_t, int> ttg_n, planned, fallbacks;
-  std::map<std::size_t, std::map<std::string, int>> reasons;
+  std::map<std::size_t, std::map<std::string, int>> reasons, causes;
   for (const auto& r : results) {
     Summary& s = group(r.method, r.planner, r.perception);
     const std::size_t gi = index.at(std::make_tuple(r.method, r.planner, r.perception));
@@ -161,6 +166,7 @@ std::vector<Summary> summarize(const std::vector<ScenarioResult>& results, const
     planned[gi] += r.steps;
     fallbacks[gi] += r.fallback_steps;
     add_counts(r.fallback_reasons, reasons[gi]);
+    if (r.outcome != "success") ++causes[gi][r.failure_cause.empty() ? r.outcome : r.failure_cause];
     if (r.outcome == "success" || r.outcome == "late") {
       ttg_sum[gi] += r.time_to_goal_s;
       ++ttg_n[gi];
@@ -187,6 +193,7 @@ std::vector<Summary> summarize(const std::vector<ScenarioResult>& results, const
     s.mean_abs_steering_rate_radps = steer_sum[i] / n;
     s.fallback_rate = planned[i] > 0 ? static_cast<double>(fallbacks[i]) / planned[i] : 0.0;
     s.fallback_reasons = encode_counts(reasons[i]);
+    s.failure_causes = encode_counts(causes[i]);
     wilson_interval(s.success, s.n, s.sr_ci95_lo, s.sr_ci95_hi);
     wilson_interval(s.collision + s.off_road, s.n, s.cr_ci95_lo, s.cr_ci95_hi);
     auto& t = times[i];
@@ -204,7 +211,8 @@ std::vector<Summary> summarize(const std::vector<ScenarioResult>& results, const
 
 void sort_results(std::vector<ScenarioResult>& r) {
   std::stable_sort(r.begin(), r.end(), [](const ScenarioResult& a, const ScenarioResult& b) {
-    return std::tie(a.method, a.planner, a.perception, a.file) < std::tie(b.method, b.planner, b.perception, b.file);
+    return std::tie(a.method, a.planner, a.perception, a.file, a.planning_problem) <
+           std::tie(b.method, b.planner, b.perception, b.file, b.planning_problem);
   });
 }
 
@@ -223,7 +231,8 @@ void write_results_csv(std::ostream& out, const std::vector<ScenarioResult>& res
         << r.collision_obstacle << ',' << fmt(r.time_to_goal_s) << ',' << fmt(r.mean_speed_mps) << ',' << r.steps
         << ',' << fmt(r.plan_ms_mean, "%.4f") << ',' << fmt(r.plan_ms_max, "%.4f") << ',' << fmt(r.mean_abs_jerk_mps3)
         << ',' << fmt(r.mean_abs_steering_rate_radps) << ',' << r.fallback_steps << ',' << csv_field(r.fallback_reasons)
-        << ',' << csv_field(r.error) << "\n";
+        << ',' << csv_field(r.error) << ',' << r.planning_problem << ',' << csv_field(r.failure_cause) << ','
+        << fmt(r.goal_distance_m) << ',' << csv_field(r.goal_failed) << ',' << csv_field(r.note) << "\n";
   }
 }
 
@@ -237,12 +246,17 @@ void write_steps_csv(std::ostream& out, const std::vector<StepTime>& steps) {
 
 std::vector<ScenarioResult> read_results_csv(const std::filesystem::path& file) {
   const auto lines = read_lines(file);
-  if (lines.empty() || lines[0] != kResultHeader) throw std::runtime_error(file.string() + ": line 1: not a results.csv header");
+  if (lines.empty() || (lines[0] != kResultHeader && lines[0] != kResultHeaderV1)) {
+    throw std::runtime_error(file.string() + ": line 1: not a results.csv header");
+  }
+  const std::size_t fields = lines[0] == kResultHeader ? 23 : 18;
   std::vector<ScenarioResult> out;
   for (std::size_t i = 1; i < lines.size(); ++i) {
     const std::string where = file.string() + ": line " + std::to_string(i + 1);
     const auto f = parse_csv_line(lines[i]);
-    if (f.size() != 18) throw std::runtime_error(where + ": expected 18 fields, got " + std::to_string(f.size()));
+    if (f.size() != fields) {
+      throw std::runtime_error(where + ": expected " + std::to_string(fields) + " fields, got " + std::to_string(f.size()));
+    }
     ScenarioResult r;
     r.scenario = f[0];
     r.file = f[1];
@@ -262,6 +276,13 @@ std::vector<ScenarioResult> read_results_csv(const std::filesystem::path& file) 
     r.fallback_steps = to_i(f[15], where);
     r.fallback_reasons = f[16];
     r.error = f[17];
+    if (fields == 23) {
+      r.planning_problem = to_i(f[18], where);
+      r.failure_cause = f[19];
+      r.goal_distance_m = to_d(f[20], where);
+      r.goal_failed = f[21];
+      r.note = f[22];
+    }
     out.push_back(std::move(r));
   }
   return out;
@@ -310,7 +331,8 @@ nlohmann::json summary_json(const std::vector<Summary>& summaries) {
                     {"mean_abs_jerk_mps3", s.mean_abs_jerk_mps3},
                     {"mean_abs_steering_rate_radps", s.mean_abs_steering_rate_radps},
                     {"fallback_rate", s.fallback_rate},
-                    {"fallback_reasons", s.fallback_reasons}});
+                    {"fallback_reasons", s.fallback_reasons},
+                    {"failure_causes", s.failure_causes}});
   }
   return {{"summaries", rows}};
 }
@@ -344,10 +366,42 @@ void write_summary_markdown(std::ostream& out, const std::vector<Summary>& summa
   footnote("Scenarios skipped (no planning problem, an initial state in collision or off the road, or no route; "
            "excluded from n, reasons in results.csv):",
            [&](const Summary& s) { return nonzero(s.skipped); });
+  out << "\n";
+  write_failure_table_markdown(out, summaries);
   out << "\nSR: success inside the goal's time interval; SR incl. late: also reached after it; CR: collision or "
          "off-road. Brackets: Wilson 95 % intervals.\n";
 }
 
+
+void write_failure_table_markdown(std::ostream& out, const std::vector<Summary>& summaries) {
+  static const std::vector<std::pair<const char*, const char*>> kCauses = {
+      {"never_reached", "timeout: never reached"}, {"orientation", "timeout: orientation"},
+      {"velocity", "timeout: velocity"},          {"missed_in_time", "timeout: missed in time"},
+      {"rear_ended", "collision: rear-ended"},    {"hit_while_standing", "collision: hit while standing"},
+      {"ego_at_fault", "collision: ego at fault"}, {"off_road", "off-road"},
+      {"late", "late"}};
+  out << "Failure causes (runs that did not succeed, of n):\n\n| method | planner | perception | n |";
+  for (const auto& c : kCauses) out << " " << c.second << " |";
+  out << " other |\n|---|---|---|---|";
+  for (std::size_t i = 0; i <= kCauses.size(); ++i) out << "---|";
+  out << "\n";
+  for (const auto& s : summaries) {
+    std::map<std::string, int> counts;
+    add_counts(s.failure_causes, counts);
+    out << "| " << s.method << " | " << s.planner << " | " << s.perception << " | " << s.n << " |";
+    int other = 0;
+    for (const auto& [name, n] : counts) {
+      bool known = false;
+      for (const auto& c : kCauses) known = known || name == c.first;
+      if (!known) other += n;
+    }
+    for (const auto& c : kCauses) {
+      const auto it = counts.find(c.first);
+      out << " " << (it == counts.end() ? 0 : it->second) << " |";
+    }
+    out << " " << other << " |\n";
+  }
+}
 
 std::vector<Summary> write_result_dir(const std::filesystem::path& dir, std::vector<ScenarioResult> results,
                                       std::vector<StepTime> steps) {

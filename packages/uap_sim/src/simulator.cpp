@@ -40,63 +40,36 @@ core::State initial_ego_state(const scenario::Scenario& sc, const scenario::Plan
   return scenario::to_state(p.initial_state, p.initial_state.time_step * sc.dt);
 }
 
+core::PlanningGoal planning_goal(const scenario::Scenario& sc, const scenario::PlanningProblem& p,
+                                 const core::ReferencePath* reference) {
+  core::PlanningGoal g = scenario::planning_goal(sc, p);
+  if (reference != nullptr) g.project(*reference);
+  return g;
+}
+
 namespace {
 
-core::Vec2 shape_center(const scenario::Shape& sh) {
-  if (const auto* r = std::get_if<scenario::Rectangle>(&sh)) return r->center;
-  if (const auto* c = std::get_if<scenario::Circle>(&sh)) return c->center;
-  const auto& pts = std::get<scenario::Polygon>(sh).points;
-  core::Vec2 m = core::Vec2::Zero();
-  for (const auto& p : pts) m += p;
-  return pts.empty() ? m : m / static_cast<double>(pts.size());
+/// Who hit whom: the obstacle's centre behind the ego's, moving faster along the ego's heading
+/// (or the ego standing): replayed traffic ran into the ego.
+std::string collision_cause(const core::State& ego, const WorldObstacle& w) {
+  const core::Vec2 h(std::cos(ego.yaw), std::sin(ego.yaw));
+  const core::Vec2 rel(w.state.x - ego.x, w.state.y - ego.y);
+  const double along = rel.dot(h);
+  const double across = std::abs(rel.x() * h.y() - rel.y() * h.x());
+  const double closing = w.state.v * std::cos(w.state.yaw - ego.yaw) - ego.v;
+  if (std::abs(ego.v) < 0.1) return "hit_while_standing";
+  if (along < 0.0 && std::abs(along) >= across && closing > 0.0) return "rear_ended";
+  return "ego_at_fault";
 }
 
 }  // namespace
-
-core::PlanningGoal planning_goal(const scenario::Scenario& sc, const scenario::PlanningProblem& p,
-                                 const core::ReferencePath* reference) {
-  core::PlanningGoal g;
-  if (p.goals.empty()) return g;
-  const scenario::GoalState& gs = p.goals.front();
-  g.time_s = {gs.time_step.lo * sc.dt, gs.time_step.hi * sc.dt};
-  if (gs.velocity) g.velocity = core::Interval{gs.velocity->lo, gs.velocity->hi};
-  g.s_goal_m = reference != nullptr ? reference->length() : 0.0;
-  if (reference != nullptr && gs.position && !gs.position->empty()) {
-    core::Vec2 c = core::Vec2::Zero();
-    if (!gs.position->shapes.empty()) {
-      c = shape_center(gs.position->shapes.front());
-    } else {
-      const auto line = sc.lanelet(gs.position->lanelets.front()).center_line();
-      c = line.front();
-    }
-    try {
-      g.s_goal_m = reference->to_frenet(c).s;
-    } catch (const std::exception&) {
-      // goal centre outside the frame: keep the end of the path
-    }
-    // The lateral range the goal shape covers around its arc length (it may lie beside the path).
-    if (!gs.position->shapes.empty()) {
-      try {
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (const auto& v : scenario::shape_polygon(gs.position->shapes.front(), core::Vec2::Zero(), 0.0)) {
-          const double d = reference->to_frenet(v, g.s_goal_m).d;
-          lo = std::min(lo, d);
-          hi = std::max(hi, d);
-        }
-        if (lo <= hi) g.lateral_m = core::Interval{lo, hi};
-      } catch (const std::exception&) {
-        // a corner outside the frame: no lateral range
-      }
-    }
-  }
-  return g;
-}
 
 struct ClosedLoop::Fixtures {
   core::DrivableArea drivable;
   std::optional<core::ReferencePath> reference;
   core::PlanningGoal goal;
   int goal_hi_max = 0;
+  std::string setup_error;
   std::vector<std::vector<WorldObstacle>> world;     // index step - first_step
   std::vector<std::vector<core::Polygon2>> polygons;  // non-rectangle shapes (empty polygon for boxes)
   std::vector<WorldObstacle> empty;
@@ -115,14 +88,26 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& sc, int planning_problem_id, Si
                                 std::to_string(planning_problem_id));
   }
   fx_->drivable = scenario::drivable_area(sc);
-  if (const auto route = scenario::find_route(sc, *problem_)) {
-    try {
-      fx_->reference = scenario::reference_path(*route);
-    } catch (const std::exception&) {
-      fx_->reference.reset();
+  // Goal and route errors are kept with their message (the evaluation skips with it).
+  try {
+    fx_->goal = scenario::planning_goal(sc, *problem_);
+  } catch (const std::exception& e) {
+    fx_->setup_error = std::string("goal: ") + e.what();
+  }
+  if (fx_->setup_error.empty()) {
+    const std::optional<scenario::Route> route = scenario::find_route(sc, *problem_);
+    if (!route) {
+      fx_->setup_error = "no route from the initial state of planning problem " + std::to_string(problem_->id) +
+                         " to its goal" + (problem_->goals.empty() ? "" : " lanelets");
+    } else {
+      try {
+        fx_->reference = scenario::reference_path(*route);
+      } catch (const std::exception& e) {
+        fx_->setup_error = std::string("reference path of the route: ") + e.what();
+      }
     }
   }
-  fx_->goal = planning_goal(sc, *problem_, reference());
+  if (fx_->reference) fx_->goal.project(*fx_->reference);
   first_step_ = problem_->initial_state.time_step;
   int goal_hi = first_step_;
   for (const auto& g : problem_->goals) goal_hi = std::max(goal_hi, g.time_step.hi);
@@ -138,9 +123,24 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& sc, int planning_problem_id, Si
   const int n = limit_step_ - first_step_ + 1;
   fx_->world.assign(static_cast<std::size_t>(std::max(n, 0)), {});
   fx_->polygons.assign(fx_->world.size(), {});
+  const core::State ego0 = initial_ego_state(sc, *problem_);
+  const core::OrientedBox ego_box = core::footprint(ego0, config_.vehicle.length_m, config_.vehicle.width_m);
   for (const auto& o : sc.obstacles) {
     if (o.role != scenario::ObstacleRole::dynamic_obstacle && o.role != scenario::ObstacleRole::static_obstacle) continue;
     if (!o.initial_state) continue;
+    // A recording of the ego itself (several CommonRoad files keep the ego as an obstacle): at the
+    // initial step its footprint overlaps the ego's, heading within kDuplicateYaw, centre within
+    // one ego length. Dropped, with a note in the run's record.
+    if (const auto st0 = o.role == scenario::ObstacleRole::static_obstacle ? o.initial_state : o.state_at(first_step_)) {
+      const core::State s0 = scenario::to_state(*st0, first_step_ * sc.dt);
+      constexpr double kDuplicateYaw = 0.35;
+      if (std::abs(core::wrap_angle(s0.yaw - ego0.yaw)) <= kDuplicateYaw &&
+          std::hypot(s0.x - ego0.x, s0.y - ego0.y) <= config_.vehicle.length_m &&
+          core::boxes_overlap(ego_box, core::footprint(s0, o.length(), o.width()))) {
+        notes_.push_back("obstacle " + std::to_string(o.id) + " duplicates the ego's initial state (dropped)");
+        continue;
+      }
+    }
     const bool is_static = o.role == scenario::ObstacleRole::static_obstacle;
     const bool is_rect = std::holds_alternative<scenario::Rectangle>(o.shape);
     for (int k = first_step_; k <= limit_step_; ++k) {
@@ -176,6 +176,8 @@ const std::vector<WorldObstacle>& ClosedLoop::world_at(int step) const {
 }
 const core::DrivableArea& ClosedLoop::drivable() const { return fx_->drivable; }
 const core::ReferencePath* ClosedLoop::reference() const { return fx_->reference ? &*fx_->reference : nullptr; }
+const core::PlanningGoal& ClosedLoop::goal() const { return fx_->goal; }
+const std::string& ClosedLoop::setup_error() const { return fx_->setup_error; }
 
 ClosedLoop::Check ClosedLoop::check(const core::State& ego, int step) const {
   Check c;
@@ -194,11 +196,26 @@ ClosedLoop::Check ClosedLoop::check(const core::State& ego, int step) const {
       if (hit && (!c.collision || w.id < c.obstacle_id)) {
         c.collision = true;
         c.obstacle_id = w.id;
+        c.cause = collision_cause(ego, w);
       }
     }
   }
   c.off_road = !fx_->drivable.empty() && !fx_->drivable.contains(box);
   return c;
+}
+
+bool ClosedLoop::start_overhang_tolerated(const core::State& ego) const {
+  if (fx_->drivable.empty()) return false;
+  const core::VehicleParameters& v = config_.vehicle;
+  // The footprint from the rear axle forwards (the rear overhang cut off) ...
+  const double front = 0.5 * v.length_m, rear = std::min(v.rear_axle_m, 0.5 * v.length_m);
+  const core::Vec2 h(std::cos(ego.yaw), std::sin(ego.yaw));
+  const core::Vec2 c = core::Vec2(ego.x, ego.y) + 0.5 * (front - rear) * h;
+  const core::OrientedBox cut{c, ego.yaw, front + rear, v.width_m};
+  // ... or the whole footprint shrunk by kStartTolerance on every side.
+  const core::OrientedBox shrunk{core::Vec2(ego.x, ego.y), ego.yaw, v.length_m - 2.0 * kStartTolerance_m,
+                                 v.width_m - 2.0 * kStartTolerance_m};
+  return fx_->drivable.contains(cut) || fx_->drivable.contains(shrunk);
 }
 
 SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predictor* predictor,
@@ -213,6 +230,10 @@ SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predict
   const auto* memo = dynamic_cast<const MemoizedPredictor*>(predictor);
   double speed_sum = 0.0;
   int speed_n = 0;
+  const core::PlanningGoal& goal = fx_->goal;
+  GoalApproach& approach = res.approach;
+  bool entered = false;
+  const bool start_tolerated = start_overhang_tolerated(ego);
   for (int k = first_step_;; ++k) {
     ego.t_s = k * dt;
     res.driven.states.push_back(ego);
@@ -223,26 +244,52 @@ SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predict
     rec.ego = ego;
     rec.present = static_cast<int>(world_at(k).size());
 
-    const Check c = check(ego, k);
+    Check c = check(ego, k);
+    // A start tolerated with its rear overhang (or < 5 cm) off the map stays tolerated until the
+    // whole footprint has been on the road once.
+    if (!entered && c.off_road && start_tolerated && start_overhang_tolerated(ego)) c.off_road = false;
+    if (!c.off_road) entered = true;
+    // The closest approach to any goal state: distance to its area, then the fewest failing conditions.
+    for (std::size_t i = 0; i < goal.states.size(); ++i) {
+      const core::GoalConditions gc = goal.conditions(i, ego, k);
+      const double dist = gc.position ? 0.0 : goal.states[i].position_distance(core::Vec2(ego.x, ego.y));
+      if (dist < approach.distance_m - 1e-9 ||
+          (std::abs(dist - approach.distance_m) <= 1e-9 && gc.failing() < approach.failing)) {
+        approach.distance_m = dist;
+        approach.failing = gc.failing();
+        approach.goal_index = static_cast<int>(i);
+        approach.step = k;
+        approach.failed = core::failing_conditions(gc);
+      }
+    }
     bool done = false;
     if (c.collision) {
       res.outcome = Outcome::collision;
       res.collision_obstacle = c.obstacle_id;
+      res.failure_cause = c.cause;
       done = true;
     } else if (c.off_road) {
       res.outcome = Outcome::off_road;
+      res.failure_cause = "off_road";
       done = true;
     } else {
-      const scenario::GoalCheck g = scenario::check_goal(*scenario_, *problem_, ego, k);
+      const core::GoalCheck g = goal.check(ego, k);
       if (g.reached) {
         res.outcome = Outcome::success;
         res.goal_index = g.goal_index;
         done = true;
       } else if (g.position_ok && k > fx_->goal_hi_max) {
         res.outcome = Outcome::late;
+        res.failure_cause = "late";
         done = true;
       } else if (k >= limit_step_) {
         res.outcome = Outcome::timeout;
+        // Why: never in the area, or in it with the orientation / velocity / time wrong.
+        const std::string& f = approach.failed;
+        res.failure_cause = approach.distance_m > 0.0                 ? "never_reached"
+                            : f.find("orientation") != std::string::npos ? "orientation"
+                            : f.find("velocity") != std::string::npos    ? "velocity"
+                                                                          : "missed_in_time";
         done = true;
       }
     }
@@ -279,7 +326,7 @@ SimulationResult ClosedLoop::run(core::TrajectoryPlanner& planner, core::Predict
     ctx.drivable = &fx_->drivable;
     ctx.predictions = &predictions;
     ctx.risk = risk;
-    ctx.goal = fx_->goal;
+    ctx.goal = &fx_->goal;
     const bool record = config_.record_plans_every > 0 && (k - first_step_) % config_.record_plans_every == 0;
     ctx.keep_candidates = record || static_cast<bool>(observer);
     const core::PlanResult plan = planner.plan(ctx);

@@ -44,8 +44,15 @@ std::string write_solution_string(const Solution& s) {
   std::string out;
   out.reserve(256 + s.trajectory.states.size() * 220);
   out += "<?xml version='1.0' encoding='UTF-8'?>\n";
-  out += "<CommonRoadSolution benchmark_id=\"" + solution_benchmark_id(s) +
-         "\" computation_time=\"0.0\" processor_name=\"uap_sim generator (witness ego)\">\n";
+  std::string processor;
+  for (const char ch : s.processor) {
+    if (ch == '"') processor += "&quot;";
+    else if (ch == '&') processor += "&amp;";
+    else if (ch == '<') processor += "&lt;";
+    else processor += ch;
+  }
+  out += "<CommonRoadSolution benchmark_id=\"" + solution_benchmark_id(s) + "\" computation_time=\"" +
+         num(s.computation_time_s) + "\" processor_name=\"" + processor + "\">\n";
   out += "  <ksTrajectory planningProblem=\"" + std::to_string(s.planning_problem_id) + "\">\n";
   const double b = veh.rear_axle_m;
   for (std::size_t i = 0; i < s.trajectory.states.size(); ++i) {
@@ -64,7 +71,6 @@ std::string write_solution_string(const Solution& s) {
     out += "    </ksState>\n";
   }
   out += "  </ksTrajectory>\n</CommonRoadSolution>\n";
-  (void)num;
   return out;
 }
 

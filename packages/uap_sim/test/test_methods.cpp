@@ -113,6 +113,8 @@ TEST(Methods, AStartInCollisionIsSkippedWithItsReason) {
   auto& o = sc.obstacles.front();
   o.initial_state->time_step = sc.planning_problems.front().initial_state.time_step;
   o.initial_state->position = sc.planning_problems.front().initial_state.position;
+  // Across the ego (not a copy of it, which the closed loop drops with a note).
+  o.initial_state->orientation = sc.planning_problems.front().initial_state.orientation + 1.5;
   o.trajectory.clear();
   const fs::path file = fs::temp_directory_path() / ("uap_skip_" + std::to_string(::getpid()) + ".xml");
   uap::scenario::write_scenario(sc, file);
@@ -120,6 +122,13 @@ TEST(Methods, AStartInCollisionIsSkippedWithItsReason) {
   const auto r = sim::evaluate_one(file, reg.spec("cv"), "", sim::perception_preset("ideal"));
   EXPECT_EQ(r.outcome, "skipped");
   EXPECT_NE(r.error.find("overlaps obstacle " + std::to_string(o.id)), std::string::npos) << r.error;
+  // The same obstacle along the ego's heading is a recording of the ego: dropped, run, noted.
+  o.initial_state->orientation = sc.planning_problems.front().initial_state.orientation;
+  uap::scenario::write_scenario(sc, file);
+  const auto d = sim::evaluate_one(file, reg.spec("cv"), "", sim::perception_preset("ideal"));
+  EXPECT_NE(d.outcome, "skipped") << d.error;
+  EXPECT_NE(d.note.find("obstacle " + std::to_string(o.id) + " duplicates the ego's initial state"), std::string::npos)
+      << d.note;
   fs::remove(file);
 }
 

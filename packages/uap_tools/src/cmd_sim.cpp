@@ -11,9 +11,11 @@
 #include "uap_sim/render.hpp"
 #include "uap_sim/run_log.hpp"
 #include "uap_sim/simulator.hpp"
+#include "uap_sim/solution.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -91,6 +93,9 @@ struct RunArgs {
   std::string perception = "ideal";
   std::string render;
   std::string methods_file;
+  std::string solution;
+  std::string lattice;
+  int planning_problem = -1;
   bool json = false;
 };
 
@@ -100,6 +105,7 @@ int run_run(const RunArgs& a) {
   try {
     const auto reg = sim::MethodRegistry::load(a.methods_file.empty() ? sim::MethodRegistry::default_file() : fs::path(a.methods_file));
     method = reg.spec(a.method);
+    if (!a.lattice.empty()) method.params["lattice"] = a.lattice;
     perception = sim::perception_preset(a.perception);
     if (!fs::exists(a.file)) throw std::runtime_error(a.file + ": no such file");
   } catch (const std::exception& e) {
@@ -109,13 +115,27 @@ int run_run(const RunArgs& a) {
   sim::SimulationResult full;
   const sim::RunRenderOptions defaults;
   const sim::ScenarioResult r = sim::evaluate_one(a.file, method, a.planner, perception, nullptr, &full, {},
-                                                  a.render.empty() ? 0 : defaults.frame_every_steps);
+                                                  a.render.empty() ? 0 : defaults.frame_every_steps, nullptr,
+                                                  a.planning_problem);
   if (r.outcome == "error" || r.outcome == "skipped") {
     std::cerr << "uap run: " << r.error << "\n";
     return kBadInput;
   }
   const nlohmann::json outcome = sim::outcome_json(a.file, r);
   try {
+    if (!a.solution.empty()) {
+      const auto sc = scenario::read_scenario(a.file);
+      sim::Solution sol;
+      sol.benchmark_id = sc.benchmark_id;
+      sol.planning_problem_id = r.planning_problem;
+      sol.dt_s = sc.dt;
+      sol.trajectory = full.driven;
+      sol.first_step = full.driven.states.empty() ? 0 : static_cast<int>(std::lround(full.driven.states.front().t_s / sc.dt));
+      sol.processor = "uap " + r.method + " (" + r.planner + " planner, " + r.perception + " perception)";
+      sol.computation_time_s = 1e-3 * full.plan_ms_mean * full.planned_steps;
+      sim::write_solution(sol, a.solution);
+      if (!a.json) std::cout << "wrote the driven trajectory as a CommonRoad solution to " << a.solution << "\n";
+    }
     if (!a.render.empty()) {
       fs::create_directories(a.render);
       std::ostringstream log;
@@ -136,10 +156,20 @@ int run_run(const RunArgs& a) {
     for (const auto& s : full.steps) std::cout << sim::step_json(s).dump() << "\n";
     std::cout << nlohmann::json{{"outcome", outcome}}.dump() << "\n";
   } else {
-    std::cout << r.scenario << ": " << r.outcome << " at step " << r.outcome_step;
+    std::cout << r.scenario << " (planning problem " << r.planning_problem << "): " << r.outcome << " at step "
+              << r.outcome_step;
     if (r.collision_obstacle >= 0) std::cout << " (obstacle " << r.collision_obstacle << ")";
     std::cout << ", mean speed " << r.mean_speed_mps << " m/s, " << r.steps << " planned steps, plan "
               << r.plan_ms_mean << " ms mean\n";
+    if (r.outcome != "success") {
+      std::cout << "why: " << r.failure_cause;
+      if (r.goal_distance_m >= 0.0) {
+        std::cout << "; closest to the goal " << r.goal_distance_m << " m";
+        if (!r.goal_failed.empty()) std::cout << ", failing there: " << r.goal_failed;
+      }
+      std::cout << "\n";
+    }
+    if (!r.note.empty()) std::cout << "note: " << r.note << "\n";
   }
   return kOk;
 }
@@ -196,6 +226,10 @@ struct EvaluateArgs {
   std::string shard;
   std::string out = "out/evaluate";
   std::string methods_file;
+  std::string solutions;
+  std::string lattice;
+  int planning_problem = -1;
+  bool keep_duplicates = false;
   bool json = false;
   bool quiet = false;
 };
@@ -212,6 +246,12 @@ int run_evaluate(const EvaluateArgs& a) {
   sim::EvaluationRequest req;
   try {
     req.scenarios = sim::list_scenarios(a.scenarios);
+    std::vector<std::string> dropped;
+    if (!a.keep_duplicates) req.scenarios = sim::drop_duplicate_benchmarks(req.scenarios, &dropped);
+    for (const auto& d : dropped) std::cerr << "uap evaluate: dropped " << d << "\n";
+    if (!dropped.empty()) {
+      std::cerr << "uap evaluate: " << dropped.size() << " files dropped as duplicate benchmark IDs (--keep-duplicates keeps them)\n";
+    }
     if (!a.shard.empty()) {
       int i = 0, n = 0;
       sim::parse_shard(a.shard, i, n);
@@ -223,6 +263,9 @@ int run_evaluate(const EvaluateArgs& a) {
     req.jobs = std::max(1, a.jobs);
     req.methods_file = a.methods_file;
     req.progress = !a.quiet;
+    req.planning_problem = a.planning_problem;
+    req.solutions_dir = a.solutions;
+    if (!a.lattice.empty()) req.method_params["lattice"] = a.lattice;
     const auto out = sim::evaluate(req, std::cerr);
     const auto summaries = sim::write_result_dir(a.out, out.results, out.steps);
     print_summary(summaries, a.json);
@@ -250,7 +293,7 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out, bool
     for (const auto& d : dirs) sim::read_result_dir(d, results, steps);
     std::set<std::tuple<std::string, std::string, std::string, std::string>> seen;
     for (const auto& r : results) {
-      if (!seen.insert({r.method, r.planner, r.perception, r.file}).second) {
+      if (!seen.insert({r.method, r.planner, r.perception, r.file + "#" + std::to_string(r.planning_problem)}).second) {
         throw std::runtime_error("scenario " + r.file + " (" + r.method + ", " + r.planner + ", " + r.perception +
                                  ") is in more than one shard");
       }
@@ -331,6 +374,9 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   run->add_option("--perception", r->perception, "perception preset (ideal, occlusion, noise_0.01, noise_0.1, noise_0.2, occlusion_noise_0.2)");
   run->add_option("--render", r->render, "folder for steps.jsonl, frame_<step>.png and timeseries.png");
   run->add_option("--methods", r->methods_file, "methods file (default scenarios/experiments/methods.yaml)");
+  run->add_option("--solution", r->solution, "write the driven trajectory as a CommonRoad solution file (KS2:SM1)");
+  run->add_option("--planning-problem", r->planning_problem, "planning problem id (default: the first)");
+  run->add_option("--lattice", r->lattice, "sampling lattice preset: paper or goal_directed (default: the method's, else paper)");
   run->add_flag("--json", r->json, "print the per-step log as JSON lines, then the outcome");
   out.push_back({run, [r] { return run_run(*r); }});
 
@@ -356,6 +402,10 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   ev->add_option("--shard", e->shard, "i/n: evaluate the i-th of n disjoint parts");
   ev->add_option("--out", e->out, "result folder (default out/evaluate)");
   ev->add_option("--methods", e->methods_file, "methods file (default scenarios/experiments/methods.yaml)");
+  ev->add_option("--solutions", e->solutions, "folder for every run's CommonRoad solution file");
+  ev->add_option("--lattice", e->lattice, "sampling lattice preset for every method: paper or goal_directed (default: the method's, else paper)");
+  ev->add_option("--planning-problem", e->planning_problem, "only this planning problem id (default: each as its own row)");
+  ev->add_flag("--keep-duplicates", e->keep_duplicates, "keep files whose benchmark ID an earlier file has");
   ev->add_flag("--json", e->json, "print summary.json instead of the table");
   ev->add_flag("--quiet", e->quiet, "no progress bar");
   out.push_back({ev, [e] { return run_evaluate(*e); }});

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "uap_core/geometry.hpp"
+#include "uap_core/goal.hpp"
 #include "uap_core/prediction.hpp"
 #include "uap_core/risk_model.hpp"
 #include "uap_core/vehicle.hpp"
@@ -17,22 +18,6 @@ namespace uap::core {
 class ReferencePath;
 class DrivableArea;
 
-struct Interval {
-  double lo = 0.0;
-  double hi = 0.0;
-  [[nodiscard]] bool contains(double x) const { return x >= lo && x <= hi; }
-};
-
-/// What the planner needs to know of the goal: where along the reference path and when.
-struct PlanningGoal {
-  double s_goal_m = 0.0;             ///< arc length of the goal region's entry on the reference path
-  Interval time_s;                   ///< time window in which the goal must be reached
-  std::optional<Interval> velocity;  ///< goal velocity interval, when given
-  /// Lateral offsets [m] the goal region covers on the reference path (shape goals beside the
-  /// route's centre line); absent when the region is centred on it or unknown.
-  std::optional<Interval> lateral_m;
-};
-
 struct PlanningContext {
   State ego;
   VehicleParameters vehicle;
@@ -40,7 +25,9 @@ struct PlanningContext {
   const DrivableArea* drivable = nullptr;    ///< for the road-boundary check (required)
   const PredictionSet* predictions = nullptr;
   RiskModel* risk = nullptr;  ///< the planner prepare()s it once per cycle
-  PlanningGoal goal;
+  /// The goal, projected on `reference` (PlanningGoal::project); null = no goal (drive on at the
+  /// no-goal speed). Not owned: it outlives the call.
+  const PlanningGoal* goal = nullptr;
   /// Whether PlanResult::candidates is wanted (it is only drawn); false lets a planner skip the
   /// copy, which the closed loop does on the steps it does not record.
   bool keep_candidates = true;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "uap_sampling_planner/config.hpp"
+#include "uap_sampling_planner/cost.hpp"
 #include "uap_sampling_planner/feasibility.hpp"
 #include "uap_sampling_planner/polynomial.hpp"
 
@@ -16,6 +17,9 @@
 namespace uap::planning {
 
 enum class CandidateKind { primary, emergency_brake, emergency_accelerate };
+/// The longitudinal family of a primary candidate.
+enum class Longitudinal { velocity_keeping, short_velocity_keeping, position_target };
+[[nodiscard]] std::string_view to_string(Longitudinal l);
 [[nodiscard]] std::string_view to_string(CandidateKind k);
 
 /// What the planner knows of one candidate beyond core::Candidate.
@@ -23,6 +27,9 @@ struct CandidateInfo {
   CandidateKind kind = CandidateKind::primary;
   double lateral_target_m = 0.0;  ///< end offset d
   double end_speed_mps = 0.0;     ///< end velocity of the longitudinal profile
+  Longitudinal longitudinal = Longitudinal::velocity_keeping;
+  double end_time_s = 0.0;        ///< when the profile reaches its end velocity / target
+  double end_s_m = 0.0;           ///< arc length at the horizon (spatial order of a family)
   bool low_speed = false;         ///< lateral profile planned over s
   Rejection rejection = Rejection::none;
   int off_road_step = -1;             ///< first step whose footprint leaves the road, -1 when none
@@ -40,10 +47,10 @@ struct FrenetStart {
 
 /// End velocities of the primary candidates (facts file "Sampling planner"):
 /// v_max = min(v + a/2 T, v_limit), v_min = max(0.01, v - a T), widened to cover the goal
-/// velocity interval, `velocity_samples` evenly spaced values in [v_min, v_max], plus the current
-/// speed (clamped to [0, v_limit]) when configured. Writes into `out` (cleared first).
-void end_velocities(double v0_mps, const core::PlanningGoal& goal, double v_limit_mps, double a_max_mps2,
-                    const SamplingConfig& config, std::vector<double>& out);
+/// velocity interval, `count` evenly spaced values in [v_min, v_max] for end time T, plus the
+/// current speed (clamped to [0, v_limit]) when `include_current`. Writes into `out` (cleared first).
+void end_velocities(double v0_mps, const std::optional<core::Interval>& goal_velocity, double v_limit_mps,
+                    double a_max_mps2, double T_s, int count, bool include_current, std::vector<double>& out);
 
 /// The reference frame at one arc length: position, unit tangent, heading, curvature and its
 /// derivative. Past either end of the path the frame continues straight along the end heading
@@ -81,12 +88,13 @@ class CandidateGenerator {
   /// With `headings`, the unit heading vector of every state goes there (candidate c's step k at
   /// c * (horizon_steps + 1) + k), for the road-boundary check.
   void generate(const core::ReferencePath& reference, const FrenetStart& start, const core::State& ego,
-                const core::VehicleParameters& vehicle, const core::PlanningGoal& goal,
+                const core::VehicleParameters& vehicle, const GoalTarget& goal,
                 std::vector<core::Candidate>& candidates, std::vector<CandidateInfo>& info,
                 const FeasibilityLimits* limits = nullptr, std::vector<core::Vec2>* headings = nullptr);
 
   [[nodiscard]] const std::vector<double>& lateral_targets() const { return lateral_; }
-  [[nodiscard]] const std::vector<double>& last_end_velocities() const { return velocities_; }
+  /// The longitudinal profiles of the last generate(), one per primary candidate column.
+  [[nodiscard]] std::size_t longitudinal_count() const { return profiles_.size(); }
 
   /// The lateral offset C_g measures against at arc length s (set by the last generate()): 0, or
   /// near a goal beside the path the middle of the goal's lateral range.
@@ -95,11 +103,20 @@ class CandidateGenerator {
   }
 
  private:
-  struct Longitudinal {
+  struct LonState {
     double s, s_dot, s_ddot;
   };
-  /// Velocity keeping: quartic s(t) to (v_end, 0) over the horizon, into lon_.
-  void primary_profile(const FrenetStart& start, double v_end_mps);
+  struct Profile {
+    Longitudinal kind = Longitudinal::velocity_keeping;
+    double v_end = 0.0;
+    double T = 0.0;
+    double s_target = 0.0;  // position targets only
+  };
+  /// The profiles of this cycle (velocity keeping, short velocity keeping, position targets).
+  void plan_profiles(const FrenetStart& start, const GoalTarget& goal, double v_limit, double a_range);
+  /// Quartic s(t) to (v_end, 0) at T (velocity keeping) or quintic to (s_target, v_end, 0) at T
+  /// (position target), then constant v_end, into lon_.
+  void primary_profile(const FrenetStart& start, const Profile& p);
   /// Constant deceleration to standstill (brake) or acceleration at the switching-speed limit up
   /// to v_limit (accelerate), into lon_.
   void emergency_profile(const FrenetStart& start, const core::VehicleParameters& vehicle, CandidateKind kind,
@@ -113,12 +130,14 @@ class CandidateGenerator {
 
   SamplingPlannerConfig config_;
   const FeasibilityLimits* limits_ = nullptr;  // set during generate()
+  double start_t_ = 0.0;                       // set during generate()
   double goal_d_ = 0.0;                                       // set during generate()
   double goal_lead_s_ = std::numeric_limits<double>::infinity();  // s from which goal_d_ applies
   int steps_ = 0;
   std::vector<double> lateral_;
-  std::vector<double> velocities_;
-  std::vector<Longitudinal> lon_;  // scratch: one longitudinal profile, steps + 1 entries
+  std::vector<double> velocities_;  // scratch of end_velocities
+  std::vector<Profile> profiles_;
+  std::vector<LonState> lon_;  // scratch: one longitudinal profile, steps + 1 entries
   std::vector<PathFrame> frames_;  // scratch: the reference frame at each step of lon_
 };
 

@@ -22,6 +22,11 @@ struct SamplingConfig {
   bool include_current_speed = true;     ///< one more end velocity: the current speed
   double velocity_range_accel_mps2 = 0;  ///< a_max of the velocity range; 0 = the vehicle's a_max
   double low_speed_threshold_mps = 3.0;  ///< below it the lateral profile is d(s), not d(t)
+  /// Goal-directed families (all 0 / false in the paper preset):
+  int short_velocity_samples = 0;    ///< velocity keeping that reaches its end velocity at short_end_time_s, then holds it
+  double short_end_time_s = 1.5;     ///< end time of that family [s]
+  int position_targets = 0;          ///< quintic s(t) to points inside the goal area with the goal's speed (0 = stop while the window has not opened)
+  bool goal_lateral_target = false;  ///< one more lateral end offset: the goal's (0 when none)
 };
 
 struct EmergencyConfig {
@@ -47,6 +52,12 @@ struct ChecksConfig {
   bool preliminary_collision = true;  ///< RiskModel::preliminary_check (Algorithm 2)
 };
 
+/// How the desired speed of C_t is derived from the goal (cost.hpp desired_speed).
+enum class DesiredSpeedModel {
+  window_middle,     ///< round 1: the goal area's middle at the middle of the window
+  arrive_in_window,  ///< the preferred speed kept inside the range that arrives in the window (hold / stop curves)
+};
+
 struct CostConfig {
   double k_risk = 50.0;            ///< k_r, weight of C_r (risk model total)
   double k_boundary = 50.0;        ///< k_b, weight of C_b (boundary harm, probability in [0, 1])
@@ -54,8 +65,12 @@ struct CostConfig {
   double k_global_path = 0.5;      ///< k_g, weight of C_g [1/m]
   double boundary_harm_c = -4.591; ///< logistic intercept of the ignore-angle injury model
   double boundary_harm_k = 0.185;  ///< logistic slope [1/(m/s)]
-  double target_max_speed_mps = 30.0;  ///< cap of the speed needed to reach the goal
+  double preferred_speed_mps = 13.9;   ///< the desired speed is max(current, this) where the goal window allows
   double no_goal_speed_mps = 13.9;     ///< desired speed when the context has no goal window
+  double goal_braking_mps2 = 2.0;      ///< deceleration of the approach curves to the goal's velocity / exit
+  double goal_position_margin_m = 0.5; ///< the centre aims this far inside the goal area's arc-length range
+  double goal_velocity_lookahead_s = 3.0;
+  DesiredSpeedModel desired_speed = DesiredSpeedModel::window_middle;  ///< within this many seconds of the entry the goal's velocity interval applies
   /// C_g measures |d - d_goal| instead of |d| from this far before a goal that lies beside the
   /// reference path: max(goal_lateral_lead_m, goal_lateral_lead_s * speed).
   double goal_lateral_lead_m = 30.0;
@@ -89,15 +104,22 @@ struct SamplingPlannerConfig {
   OutputConfig output;
 
   [[nodiscard]] int horizon_steps() const;     ///< round(horizon_s / dt_s)
-  [[nodiscard]] int primary_count() const;     ///< lateral_offsets x (velocity_samples + current)
+  [[nodiscard]] int lateral_count() const;     ///< lateral_offsets (+ 1 with goal_lateral_target)
+  [[nodiscard]] int longitudinal_count() const;  ///< velocity_samples + current + short_velocity_samples + position_targets
+  [[nodiscard]] int primary_count() const;     ///< lateral_count x longitudinal_count
   [[nodiscard]] int emergency_count() const;   ///< 2 x lateral_targets when enabled
   /// Throws std::invalid_argument naming the key and the value.
   void validate() const;
 };
 
+/// The lattice presets: "paper" (15 x 15 + 16, the paper's shape, the built-in defaults) and
+/// "goal_directed" (adds the short velocity-keeping, position-target and goal-lateral families).
+/// Throws std::invalid_argument for another name.
+[[nodiscard]] SamplingPlannerConfig sampling_planner_preset(std::string_view name);
+
 /// Reads the layout of config/sampling_planner.yaml. Every key is optional (defaults above);
 /// unknown sections / keys and wrongly typed values are rejected with std::invalid_argument naming
-/// `source` and the key. The node may also be the whole file with a top-level `sampling_planner:`.
+/// `source` and the key. A top-level `preset: NAME` starts from that preset instead of the defaults. The node may also be the whole file with a top-level `sampling_planner:`.
 [[nodiscard]] SamplingPlannerConfig sampling_planner_config_from_yaml(const YAML::Node& node,
                                                                       std::string_view source = "<yaml>");
 [[nodiscard]] SamplingPlannerConfig parse_sampling_planner_config(std::string_view yaml_text,

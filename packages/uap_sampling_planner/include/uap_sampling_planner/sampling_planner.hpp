@@ -21,6 +21,7 @@ struct SamplingPlanDetails {
   int selected = -1;                    ///< index of the chosen candidate, -1 when none (failed)
   int primary_count = 0;                ///< candidates [0, primary_count) are primary, the rest emergency
   double desired_speed_mps = 0.0;       ///< the speed C_t compares against
+  GoalTarget target;                    ///< the goal state / area this cycle aimed at
   bool low_speed = false;               ///< the lateral profiles were planned over s
   int risk_evaluations = 0;             ///< candidates whose C_r was computed (fewer with selection.lazy_risk)
 };

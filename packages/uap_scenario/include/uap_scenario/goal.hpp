@@ -1,7 +1,8 @@
-// CommonRoad goal check (DESIGN §7, REFERENCE_FACTS "Goal and success").
+// CommonRoad goal check (DESIGN §7, REFERENCE_FACTS "Goal and success"): the planning problem's
+// goal as one core::PlanningGoal, which the closed loop's success check and the planner both read.
 #pragma once
 
-#include "uap_core/geometry.hpp"
+#include "uap_core/goal.hpp"
 #include "uap_scenario/model.hpp"
 
 #include <string>
@@ -9,15 +10,19 @@
 
 namespace uap::scenario {
 
-struct GoalCheck {
-  bool reached = false;    ///< every present field of some goal state holds
-  bool position_ok = false;  ///< for some goal state, position (and velocity/orientation) hold but maybe not time
-  int goal_index = -1;     ///< which goal state was reached, -1 when none
-};
+using core::GoalCheck;
 
-/// Checks the ego state at `time_step` against every goal state of the problem. Position is
-/// tested with the ego's centre point (CommonRoad semantics); lanelet goals use the lanelet
-/// polygons of the scenario; orientation intervals are compared modulo 2*pi.
+/// The planning problem's goal: every goal state (alternatives), every shape of its position
+/// (rectangles and polygons as polygons, circles exactly) and every referenced lanelet (its
+/// outline), the time-step, velocity and orientation intervals. Throws std::invalid_argument
+/// naming the scenario, the planning problem and the element when a goal references a lanelet
+/// the map lacks or a shape is degenerate (non-finite, fewer than 3 polygon points, radius or
+/// side <= 0), or an interval is empty.
+[[nodiscard]] core::PlanningGoal planning_goal(const Scenario& scenario, const PlanningProblem& problem);
+
+/// Checks the ego state at `time_step` against every goal state of the problem (builds the goal
+/// each call: the closed loop builds it once and calls core::PlanningGoal::check). Position is
+/// tested with the ego's centre point (CommonRoad semantics); orientation modulo 2*pi.
 [[nodiscard]] GoalCheck check_goal(const Scenario& scenario, const PlanningProblem& problem,
                                    const core::State& ego, int time_step);
 

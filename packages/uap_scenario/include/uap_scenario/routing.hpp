@@ -26,6 +26,15 @@ struct RoutingOptions {
   /// Lanelets that share a bound (both end points within this distance) but declare no adjacency
   /// on that side are taken as same-direction neighbours (maps that omit adjacency); 0 turns it off [m]
   double shared_bound_tolerance_m = 0.05;
+  /// The route runs on past the goal lanelet along successors for at least this far, so the
+  /// reference path passes through the goal region rather than ending in it [m]
+  double extend_beyond_goal_m = 60.0;
+  /// Lane changes are moved as early as the map allows: the lanelets before a lane change are
+  /// replaced by their neighbours in the target lane where those exist, so the reference runs in
+  /// the goal's lane and the lattice's lateral candidates choose when to change (false: blend
+  /// over the lanelet the router put the change on). Off by default: on the generated merges it
+  /// made the ego wait for a gap it did not need (docs/results.md, 2026-12-20)
+  bool early_lane_change = false;
 };
 
 /// Lanelets whose polygon contains the point (ascending ids).

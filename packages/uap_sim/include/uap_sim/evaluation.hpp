@@ -10,6 +10,7 @@
 #include "uap_sim/simulator.hpp"
 
 #include <filesystem>
+#include <map>
 #include <iosfwd>
 #include <chrono>
 #include <string>
@@ -47,6 +48,12 @@ struct EvaluationRequest {
   int jobs = 1;                      ///< worker processes
   std::filesystem::path methods_file;  ///< "" = MethodRegistry::default_file()
   bool progress = true;              ///< progress bar with ETA on `progress_out`
+  int planning_problem = -1;         ///< -1: every planning problem of each file as its own row
+  /// Parameters added to every method's (e.g. {"lattice", "paper"}: the sampling planner's preset).
+  std::map<std::string, std::string> method_params;
+  /// When not empty: each run's driven trajectory as a CommonRoad solution file here
+  /// (<benchmark id>_<planning problem>_<method>_<planner>.solution.xml).
+  std::filesystem::path solutions_dir;
 };
 
 struct EvaluationOutput {
@@ -57,12 +64,27 @@ struct EvaluationOutput {
 /// Runs one scenario file with one method. Failures to load or instantiate become outcome "error".
 /// `record_plans_every` > 0 keeps plans and predictions in `full` for renders (SimulationConfig).
 /// `memo`: predictions shared with the other runs of this scenario (see prediction_memo.hpp); the
-/// caller clears it before the next scenario.
+/// caller clears it before the next scenario. `planning_problem`: the problem's id, -1 = the first.
 [[nodiscard]] ScenarioResult evaluate_one(const std::filesystem::path& file, const MethodSpec& method,
                                           const std::string& planner, const PerceptionConfig& perception,
                                           std::vector<StepTime>* steps = nullptr,
                                           SimulationResult* full = nullptr, const StepObserver& observer = {},
-                                          int record_plans_every = 0, PredictionMemo* memo = nullptr);
+                                          int record_plans_every = 0, PredictionMemo* memo = nullptr,
+                                          int planning_problem = -1);
+
+/// Every planning problem of a file as its own row (one row "skipped" when it has none); with
+/// `planning_problem` >= 0 only that one (an error row when the file does not hold it).
+[[nodiscard]] std::vector<ScenarioResult> evaluate_file(const std::filesystem::path& file, const MethodSpec& method,
+                                                        const std::string& planner, const PerceptionConfig& perception,
+                                                        std::vector<StepTime>* steps = nullptr,
+                                                        PredictionMemo* memo = nullptr, int planning_problem = -1,
+                                                        const std::filesystem::path& solutions_dir = {});
+
+/// Files whose benchmark ID an earlier file (in the given order) already has: the same scenario in
+/// several format versions counts once. Returns the kept files; `dropped` gets "file: duplicate of
+/// file" lines. A file that cannot be read is kept (its run reports the error).
+[[nodiscard]] std::vector<std::filesystem::path> drop_duplicate_benchmarks(const std::vector<std::filesystem::path>& files,
+                                                                           std::vector<std::string>* dropped);
 
 /// Runs everything; with jobs > 1 forks that many worker processes, each taking whole scenarios
 /// (every run of a scenario in one worker). Throws std::runtime_error on bad input (unknown method

@@ -17,6 +17,10 @@
 
 namespace uap::sim {
 
+/// The sampling planner's lattice preset when a method names neither `lattice` nor
+/// `planner_config` (uap_sampling_planner: "paper" or "goal_directed"; README "Planners").
+inline constexpr const char* kDefaultLattice = "paper";
+
 struct MethodSpec {
   std::string name;
   std::string planner = "sampling";  ///< planner type; `--planner` overrides it unless `planner_fixed`

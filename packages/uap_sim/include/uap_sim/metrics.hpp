@@ -34,6 +34,14 @@ struct ScenarioResult {
   int fallback_steps = 0;                     ///< planned steps whose plan came back with status fallback
   std::string fallback_reasons;               ///< "reason:count;..." of those steps (e.g. nlp_failed:2)
   std::string error;         ///< why the run failed (outcome "error" or "skipped")
+  int planning_problem = -1; ///< the planning problem's id (-1 in rows written before it was recorded)
+  /// Why a run did not succeed (SimulationResult::failure_cause): never_reached, orientation,
+  /// velocity, missed_in_time (timeouts); rear_ended, hit_while_standing, ego_at_fault
+  /// (collisions); off_road; late. Empty for successes.
+  std::string failure_cause;
+  double goal_distance_m = -1.0;  ///< closest distance of the ego's centre to a goal area (not success; -1 = none)
+  std::string goal_failed;        ///< the goal conditions that failed at the closest step ("time", "orientation", ...)
+  std::string note;               ///< what the set-up changed (obstacles dropped as copies of the ego, start tolerance)
 };
 
 /// Planning time of one step (one row of steps.csv): what the p99 is computed from.
@@ -71,6 +79,7 @@ struct Summary {
   double mean_abs_steering_rate_radps = 0.0;  ///< mean over runs
   double fallback_rate = 0.0;                 ///< fallback steps / planned steps, over all runs
   std::string fallback_reasons;               ///< "reason:count;..." over all runs
+  std::string failure_causes;                 ///< "cause:count;..." over the runs that did not succeed
 };
 
 /// "reason:count;..." (the fallback_reasons fields) to and from counts by reason. A reason may
@@ -97,6 +106,10 @@ void write_steps_csv(std::ostream& out, const std::vector<StepTime>& steps);
 
 [[nodiscard]] nlohmann::json summary_json(const std::vector<Summary>& summaries);
 void write_summary_markdown(std::ostream& out, const std::vector<Summary>& summaries);
+/// The per-failure-cause table: one row per group, one column per cause (timeouts: never reached,
+/// orientation, velocity, missed in time; collisions: rear-ended, hit while standing, ego at
+/// fault; off-road; late), counts over n.
+void write_failure_table_markdown(std::ostream& out, const std::vector<Summary>& summaries);
 
 /// Writes results.csv, steps.csv, summary.json and summary.md into `dir` (each atomically) and
 /// returns the summaries.

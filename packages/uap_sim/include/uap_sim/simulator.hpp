@@ -13,6 +13,7 @@
 #include "uap_sim/perception.hpp"
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -66,8 +67,21 @@ struct StepRecord {
   std::shared_ptr<const StepSnapshot> snapshot;  ///< see SimulationConfig::record_plans_every
 };
 
+/// How close the ego came to the goal over a run (the diagnosis of a run that did not succeed).
+struct GoalApproach {
+  int goal_index = -1;     ///< the goal state it came closest to
+  double distance_m = std::numeric_limits<double>::infinity();  ///< closest distance of the centre to that state's area (0 = inside)
+  int failing = 5;         ///< failing conditions at the closest step
+  int step = -1;           ///< the closest step
+  std::string failed;      ///< the conditions that failed there ("time", "orientation+velocity", ...)
+};
+
 struct SimulationResult {
   Outcome outcome = Outcome::timeout;
+  /// Why the run did not succeed: timeout -> never_reached | orientation | velocity |
+  /// missed_in_time; collision -> rear_ended | hit_while_standing | ego_at_fault; off_road; late.
+  std::string failure_cause;
+  GoalApproach approach;
   int outcome_step = 0;          ///< step at which the outcome was decided
   int collision_obstacle = -1;   ///< obstacle id hit (collision only)
   int goal_index = -1;
@@ -107,6 +121,10 @@ class ClosedLoop {
   [[nodiscard]] const std::vector<WorldObstacle>& world_at(int step) const;
   [[nodiscard]] const core::DrivableArea& drivable() const;
   [[nodiscard]] const core::ReferencePath* reference() const;  ///< null when no route was found
+  /// The goal both the success check and the planner read (projected on the reference path).
+  [[nodiscard]] const core::PlanningGoal& goal() const;
+  /// Why the goal or the route could not be built (empty when both were): the run cannot be planned.
+  [[nodiscard]] const std::string& setup_error() const;
   [[nodiscard]] const scenario::PlanningProblem& problem() const { return *problem_; }
   [[nodiscard]] const scenario::Scenario& scenario() const { return *scenario_; }
   [[nodiscard]] int first_step() const { return first_step_; }
@@ -116,7 +134,16 @@ class ClosedLoop {
     bool collision = false;
     int obstacle_id = -1;
     bool off_road = false;
+    std::string cause;  ///< collision: rear_ended | hit_while_standing | ego_at_fault
   };
+  /// Whether a footprint that leaves the drivable area does so only by the rear overhang (the part
+  /// behind the rear axle) or by less than kStartTolerance_m on every side: a start the closed
+  /// loop accepts (CommonRoad files often place the ego at the map's first edge) until the whole
+  /// footprint has been on the road once.
+  [[nodiscard]] bool start_overhang_tolerated(const core::State& ego) const;
+  static constexpr double kStartTolerance_m = 0.05;
+  /// What the set-up changed, for the run's record (e.g. obstacles dropped as copies of the ego).
+  [[nodiscard]] const std::vector<std::string>& notes() const { return notes_; }
   /// Collision (exact footprint overlap at the same step) and road checks of an ego state.
   [[nodiscard]] Check check(const core::State& ego, int step) const;
 
@@ -127,10 +154,11 @@ class ClosedLoop {
   SimulationConfig config_;
   int first_step_ = 0;
   int limit_step_ = 0;
+  std::vector<std::string> notes_;
   std::unique_ptr<Fixtures> fx_;
 };
 
-/// The planner-facing goal: goal centre projected on the reference path, time window in seconds.
+/// The planning problem's goal (scenario::planning_goal) projected on `reference` when given.
 [[nodiscard]] core::PlanningGoal planning_goal(const scenario::Scenario& scenario,
                                                const scenario::PlanningProblem& problem,
                                                const core::ReferencePath* reference);

@@ -27,6 +27,8 @@ struct Solution {
   /// axle (the KS model's reference point); reading and writing convert.
   core::Trajectory trajectory;
   int first_step = 0;         ///< time step of trajectory.states[0]
+  std::string processor = "uap_sim generator (witness ego)";  ///< the processor_name attribute
+  double computation_time_s = 0.0;  ///< the computation_time attribute (planning time of the run)
 };
 
 /// CommonRoad-style benchmark id of a solution: "KS2:SM1:<scenario id>:2020a".
