@@ -148,11 +148,12 @@ void CandidateGenerator::plan_profiles(const FrenetStart& start, const GoalTarge
           v_end = std::clamp(0.5 * (std::max(goal.velocity->lo, 0.0) + goal.velocity->hi), 0.0, v_limit);
         }
         // Arrival time at a mean speed between the current and the end speed (at least 1 s).
-        const double T = std::max(1.0, 2.0 * distance / std::max(v0 + v_end, 0.5));
-        const double arrive = start_t_ + T;
-        if (!goal.velocity && arrive >= goal.t_lo_s) v_end = std::min(v0, v_limit);  // window open on arrival: pass through
+        const auto arrival_time = [&](double v1) { return std::max(1.0, 2.0 * distance / std::max(v0 + v1, 0.5)); };
+        if (!goal.velocity && start_t_ + arrival_time(v_end) >= goal.t_lo_s) {
+          v_end = std::min(v0, v_limit);  // window open on arrival: pass through
+        }
         p.v_end = v_end;
-        p.T = std::max(1.0, 2.0 * distance / std::max(v0 + v_end, 0.5));
+        p.T = arrival_time(v_end);
       } else {
         p.kind = Longitudinal::velocity_keeping;  // no area ahead: a velocity-keeping stand-in
       }
