@@ -79,12 +79,8 @@ int run_dds(const DdsRunArgs& a) {
     for (const auto& s : r.result["steps"]) std::cout << s.dump() << "\n";
     std::cout << nlohmann::json{{"outcome", o}, {"dds", d}}.dump() << "\n";
   } else {
-    // The line of `uap run`, number for number.
-    std::cout << o["scenario"].get<std::string>() << ": " << o["outcome"].get<std::string>() << " at step "
-              << o["outcome_step"].get<int>();
-    if (!o["collision_obstacle"].is_null()) std::cout << " (obstacle " << o["collision_obstacle"].get<int>() << ")";
-    std::cout << ", mean speed " << o["mean_speed_mps"].get<double>() << " m/s, " << o["steps"].get<int>()
-              << " planned steps, plan " << o["plan_ms_mean"].get<double>() << " ms mean\n";
+    // The lines of `uap run`, number for number.
+    std::cout << outcome_text(o);
     std::cout << "dds: " << d["cycles"].get<int>() << " cycles on domain " << d["domain"].get<int>() << ", "
               << d["aged_prediction_steps"].get<int>() << " with an aged prediction, " << d["trajectory_timeouts"].get<int>()
               << " without a trajectory (emergency braking), round trip " << d["roundtrip_ms_mean"].get<double>()

@@ -156,20 +156,7 @@ int run_run(const RunArgs& a) {
     for (const auto& s : full.steps) std::cout << sim::step_json(s).dump() << "\n";
     std::cout << nlohmann::json{{"outcome", outcome}}.dump() << "\n";
   } else {
-    std::cout << r.scenario << " (planning problem " << r.planning_problem << "): " << r.outcome << " at step "
-              << r.outcome_step;
-    if (r.collision_obstacle >= 0) std::cout << " (obstacle " << r.collision_obstacle << ")";
-    std::cout << ", mean speed " << r.mean_speed_mps << " m/s, " << r.steps << " planned steps, plan "
-              << r.plan_ms_mean << " ms mean\n";
-    if (r.outcome != "success") {
-      std::cout << "why: " << r.failure_cause;
-      if (r.goal_distance_m >= 0.0) {
-        std::cout << "; closest to the goal " << r.goal_distance_m << " m";
-        if (!r.goal_failed.empty()) std::cout << ", failing there: " << r.goal_failed;
-      }
-      std::cout << "\n";
-    }
-    if (!r.note.empty()) std::cout << "note: " << r.note << "\n";
+    std::cout << outcome_text(outcome);
   }
   return kOk;
 }
@@ -353,6 +340,27 @@ int run_experiments(const ExperimentsArgs& a) {
 }
 
 }  // namespace
+
+std::string outcome_text(const nlohmann::json& o) {
+  std::ostringstream out;
+  out << o.at("scenario").get<std::string>() << " (planning problem " << o.at("planning_problem").get<int>()
+      << "): " << o.at("outcome").get<std::string>() << " at step " << o.at("outcome_step").get<int>();
+  if (!o.at("collision_obstacle").is_null()) out << " (obstacle " << o.at("collision_obstacle").get<int>() << ")";
+  out << ", mean speed " << o.at("mean_speed_mps").get<double>() << " m/s, " << o.at("steps").get<int>()
+      << " planned steps, plan " << o.at("plan_ms_mean").get<double>() << " ms mean\n";
+  if (o.at("outcome").get<std::string>() != "success") {
+    out << "why: " << o.at("failure_cause").get<std::string>();
+    if (!o.at("goal_distance_m").is_null()) {
+      out << "; closest to the goal " << o.at("goal_distance_m").get<double>() << " m";
+      const auto failed = o.at("goal_failed").get<std::string>();
+      if (!failed.empty()) out << ", failing there: " << failed;
+    }
+    out << "\n";
+  }
+  const auto note = o.at("note").get<std::string>();
+  if (!note.empty()) out << "note: " << note << "\n";
+  return out.str();
+}
 
 void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   auto g = std::make_shared<GenerateArgs>();

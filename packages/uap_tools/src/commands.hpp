@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <functional>
 #include <string>
@@ -17,6 +18,10 @@ struct Command {
   CLI::App* app = nullptr;
   std::function<int()> run;
 };
+
+/// The human-readable outcome of one closed-loop run (`uap run`, `uap dds-run`), from the outcome JSON
+/// (`sim::outcome_json`): the outcome line, then "why: …" for a failure and "note: …" where the run has one.
+std::string outcome_text(const nlohmann::json& outcome);
 
 /// `info`, `render` (scenario commands).
 void add_scenario_commands(CLI::App& app, std::vector<Command>& out);
