@@ -19,7 +19,7 @@ sampling_planner:
     enabled: true                   # add the emergency set (braking + accelerating)
     lateral_targets: 8              # lateral targets per set, around the current offset
     lateral_step_m: 0.5             # spacing of those targets [m]
-    deceleration_mps2: 0.0          # braking deceleration [m/s^2]; 0 = vehicle a_max
+    deceleration_mps2: 0.0          # braking deceleration [m/s^2]; 0 = 0.9 x vehicle a_max
   feasibility:
     max_speed_mps: 0.0              # speed limit [m/s]; 0 = vehicle v_max
     max_lateral_acceleration_mps2: 10.0  # |kappa| v^2 limit [m/s^2]; <= 0 disables
@@ -37,6 +37,7 @@ sampling_planner:
     k_boundary: 50.0                # k_b, weight of C_b (boundary injury probability) [1]
     k_target: 1.0                   # k_t, weight of C_t [1/(m/s)]
     k_global_path: 0.5              # k_g, weight of C_g (mean |d|) [1/m]
+    k_goal: 10.0                    # weight of C_goal (1 = misses the goal within the horizon while another candidate reaches it; 0 = off) [1]
     boundary_harm_c: -4.591         # ignore-angle logistic intercept [1]
     boundary_harm_k: 0.185          # ignore-angle logistic slope [1/(m/s)]
     preferred_speed_mps: 13.9       # desired speed max(current, this) where the goal window allows [m/s]

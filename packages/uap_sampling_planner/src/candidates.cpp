@@ -175,13 +175,20 @@ void CandidateGenerator::primary_profile(const FrenetStart& start, const Profile
   }
 }
 
+// The emergency profiles use this fraction of the vehicle's acceleration limits: at the full limit
+// along the path, any lateral offset on a curve or heading against the path puts the Cartesian
+// acceleration over it, and feasibility rejected the braking set exactly when it was needed
+// (DEU_Gar-1_2_T-1: every braking candidate "acceleration", the ego drove into the car ahead).
+constexpr double kEmergencyLimitFraction = 0.9;
+
 void CandidateGenerator::emergency_profile(const FrenetStart& start, const core::VehicleParameters& vehicle,
                                            CandidateKind kind, double v_limit_mps) {
   const double dt = config_.sampling.dt_s;
   const double v0 = std::max(start.s_dot, 0.0);
   lon_[0] = LonState{start.s, v0, start.s_ddot};
   if (kind == CandidateKind::emergency_brake) {
-    const double a = config_.emergency.deceleration_mps2 > 0.0 ? config_.emergency.deceleration_mps2 : vehicle.a_max_mps2;
+    const double a = config_.emergency.deceleration_mps2 > 0.0 ? config_.emergency.deceleration_mps2
+                                                               : kEmergencyLimitFraction * vehicle.a_max_mps2;
     const double t_stop = v0 / a;
     for (int k = 1; k <= steps_; ++k) {
       const double t = std::min(k * dt, t_stop);
@@ -191,10 +198,11 @@ void CandidateGenerator::emergency_profile(const FrenetStart& start, const core:
     // Piecewise-constant acceleration at the switching-speed limit of each step's start speed.
     double s = start.s, v = v0;
     for (int k = 1; k <= steps_; ++k) {
-      const double a = v < v_limit_mps ? std::min(vehicle.max_acceleration(v), (v_limit_mps - v) / dt) : 0.0;
+      const double a =
+          v < v_limit_mps ? std::min(kEmergencyLimitFraction * vehicle.max_acceleration(v), (v_limit_mps - v) / dt) : 0.0;
       s += v * dt + 0.5 * a * dt * dt;
       v += a * dt;
-      const double a_next = v < v_limit_mps ? vehicle.max_acceleration(v) : 0.0;
+      const double a_next = v < v_limit_mps ? kEmergencyLimitFraction * vehicle.max_acceleration(v) : 0.0;
       lon_[static_cast<std::size_t>(k)] = LonState{s, v, a_next};
     }
   }

@@ -46,6 +46,7 @@ void visit_fields(Config& c, F&& f) {
   f("cost", "k_boundary", c.cost.k_boundary);
   f("cost", "k_target", c.cost.k_target);
   f("cost", "k_global_path", c.cost.k_global_path);
+  f("cost", "k_goal", c.cost.k_goal);
   f("cost", "boundary_harm_c", c.cost.boundary_harm_c);
   f("cost", "boundary_harm_k", c.cost.boundary_harm_k);
   f("cost", "preferred_speed_mps", c.cost.preferred_speed_mps);
@@ -172,6 +173,7 @@ void SamplingPlannerConfig::validate() const {
                              std::pair{"cost.k_risk", c.cost.k_risk}, std::pair{"cost.k_boundary", c.cost.k_boundary},
                              std::pair{"cost.k_target", c.cost.k_target},
                              std::pair{"cost.k_global_path", c.cost.k_global_path},
+                             std::pair{"cost.k_goal", c.cost.k_goal},
                              std::pair{"cost.preferred_speed_mps", c.cost.preferred_speed_mps},
                              std::pair{"cost.goal_braking_mps2", c.cost.goal_braking_mps2},
                              std::pair{"cost.goal_position_margin_m", c.cost.goal_position_margin_m},

@@ -140,9 +140,51 @@ double target_cost(const core::Trajectory& trajectory, double desired_speed_mps)
   return std::abs(sum / static_cast<double>(st.size() - 1) - desired_speed_mps);
 }
 
+void GoalReach::prepare(const core::PlanningGoal* goal) {
+  goal_ = goal != nullptr && !goal->empty() ? goal : nullptr;
+  boxes_.clear();
+  if (goal_ == nullptr) return;
+  for (const core::GoalState& g : goal_->states) {
+    Box b{-kInf, kInf, -kInf, kInf};
+    if (g.has_position()) {
+      b = Box{kInf, -kInf, kInf, -kInf};
+      const auto add = [&b](double x, double y) {
+        b.x_lo = std::min(b.x_lo, x);
+        b.x_hi = std::max(b.x_hi, x);
+        b.y_lo = std::min(b.y_lo, y);
+        b.y_hi = std::max(b.y_hi, y);
+      };
+      for (const core::GoalArea& a : g.areas) {
+        if (a.polygon.empty()) {
+          add(a.center.x() - a.radius_m, a.center.y() - a.radius_m);
+          add(a.center.x() + a.radius_m, a.center.y() + a.radius_m);
+        }
+        for (const core::Vec2& p : a.polygon) add(p.x(), p.y());
+      }
+    }
+    boxes_.push_back(b);
+  }
+}
+
+int GoalReach::first_state(const core::Trajectory& trajectory) const {
+  if (goal_ == nullptr) return -1;
+  const auto& st = trajectory.states;
+  for (std::size_t k = 1; k < st.size(); ++k) {
+    const int step = static_cast<int>(std::lround(st[k].t_s / goal_->dt_s));
+    for (std::size_t i = 0; i < boxes_.size(); ++i) {
+      const core::GoalState& g = goal_->states[i];
+      const Box& b = boxes_[i];
+      if (step < g.step_lo || step > g.step_hi) continue;
+      if (st[k].x < b.x_lo || st[k].x > b.x_hi || st[k].y < b.y_lo || st[k].y > b.y_hi) continue;
+      if (goal_->conditions(i, st[k], step).all()) return static_cast<int>(k);
+    }
+  }
+  return -1;
+}
+
 void total_cost(core::CostTerms& terms, const CostConfig& config) {
   terms.total = config.k_risk * terms.risk + config.k_boundary * terms.boundary + config.k_target * terms.target +
-                config.k_global_path * terms.global_path;
+                config.k_global_path * terms.global_path + config.k_goal * terms.goal;
 }
 
 }  // namespace uap::planning

@@ -70,6 +70,7 @@ SamplingPlanner::SamplingPlanner(SamplingPlannerConfig config)
   headings_.resize(n * static_cast<std::size_t>(config_.horizon_steps() + 1));
   family_.resize(n);
   off_road_.resize(n, -1);
+  reach_.resize(n, -1);
 }
 
 void SamplingPlanner::check_road_boundary(const core::PlanningContext& ctx) {
@@ -136,6 +137,24 @@ void SamplingPlanner::check(const core::PlanningContext& ctx) {
   }
 }
 
+void SamplingPlanner::find_goal_reach(const core::PlanningContext& ctx) {
+  goal_in_reach_ = false;
+  details_.goal_in_reach = false;
+  std::fill(reach_.begin(), reach_.end(), -1);
+  if (config_.cost.k_goal <= 0.0) {
+    goal_reach_.prepare(nullptr);
+    return;
+  }
+  goal_reach_.prepare(ctx.goal);
+  if (!goal_reach_.active()) return;
+  for (std::size_t i = 0; i < candidates_.size(); ++i) {
+    if (candidates_[i].tier == core::CandidateTier::infeasible) continue;
+    reach_[i] = goal_reach_.first_state(candidates_[i].trajectory);
+    if (reach_[i] >= 0) goal_in_reach_ = true;
+  }
+  details_.goal_in_reach = goal_in_reach_;
+}
+
 void SamplingPlanner::evaluate_bound(std::size_t i) {
   if (cost_done_[i] != 0) return;
   cost_done_[i] = 1;
@@ -148,6 +167,7 @@ void SamplingPlanner::evaluate_bound(std::size_t i) {
                    : 0.0;
   t.target = target_cost(c.trajectory, details_.desired_speed_mps);
   t.global_path = info.mean_abs_offset_m;
+  t.goal = goal_in_reach_ && reach_[i] < 0 ? 1.0 : 0.0;
   total_cost(t, config_.cost);
 }
 
@@ -289,6 +309,7 @@ SamplingPlanner::Score SamplingPlanner::score(const core::PlanningContext& ctx, 
     }
   }
   t.global_path = n > 0 ? sum / n : 0.0;
+  t.goal = goal_in_reach_ && goal_reach_.first_state(tr) < 0 ? 1.0 : 0.0;
   total_cost(t, config_.cost);
   return out;
 }
@@ -347,6 +368,7 @@ core::PlanResult SamplingPlanner::plan(const core::PlanningContext& ctx) {
   // 2. Checks -> tiers (road boundary, preliminary collision).
   const auto t_checks = Clock::now();
   check(ctx);
+  find_goal_reach(ctx);
   result.timings.checks_ms = ms_since(t_checks);
 
   // 3. Cost: every feasible candidate (the infeasible only when the fallback needs them); with

@@ -218,8 +218,8 @@ TEST(Candidates, EmergencyProfilesUseTheLimits) {
   for (std::size_t i = 225; i < 241; ++i) {
     const auto& st = g.candidates[i].trajectory.states;
     if (g.info[i].kind == CandidateKind::emergency_brake) {
-      EXPECT_NEAR(st[1].v, 20.0 - 11.5 * 0.1, 0.05);  // exact along the path, sqrt(1 + d'^2) more while shifting
-      EXPECT_NEAR(st.back().v, 0.0, 1e-6);  // 20 m/s stops within 1.74 s
+      EXPECT_NEAR(st[1].v, 20.0 - 0.9 * 11.5 * 0.1, 0.05);  // 0.9 a_max; sqrt(1 + d'^2) more while shifting
+      EXPECT_NEAR(st.back().v, 0.0, 1e-6);  // 20 m/s stops within 1.93 s
     } else {
       ASSERT_EQ(g.info[i].kind, CandidateKind::emergency_accelerate);
       EXPECT_GT(st.back().v, 20.0);
@@ -232,6 +232,33 @@ TEST(Candidates, EmergencyProfilesUseTheLimits) {
   EXPECT_DOUBLE_EQ(targets.front(), -2.0);
   EXPECT_DOUBLE_EQ(targets[4], 0.0);
   EXPECT_DOUBLE_EQ(targets.back(), 1.5);
+}
+
+// Off the centre of a curved path, braking at the full a_max along the path is more than a_max in
+// the plane, and feasibility threw the whole braking set away exactly when it was needed: the
+// emergency profiles keep a margin to the limits.
+TEST(Candidates, EmergencyBrakingStaysFeasibleOffCentreOnACurve) {
+  const double R = 60.0;
+  const auto ref = testing::circle_path(R, std::numbers::pi);
+  const double a0 = 0.5, d0 = 1.0;  // 1 m left of the path, i.e. inside the curve
+  core::State ego = ego_at((R - d0) * std::cos(a0), (R - d0) * std::sin(a0), a0 + std::numbers::pi / 2, 17.0);
+  ego.curvature = 1.0 / (R - d0);
+  const SamplingPlannerConfig cfg;
+  const core::VehicleParameters veh;
+  const FeasibilityLimits limits = FeasibilityLimits::from(veh, cfg.feasibility);
+  CandidateGenerator gen(cfg);
+  std::vector<core::Candidate> candidates;
+  std::vector<CandidateInfo> info;
+  gen.generate(ref, FrenetStart::from(ref.to_frenet(ego)), ego, veh, {}, candidates, info, &limits);
+  int braking = 0, feasible = 0;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (info[i].kind != CandidateKind::emergency_brake) continue;
+    ++braking;
+    feasible += info[i].rejection == Rejection::none ? 1 : 0;
+    if (std::abs(info[i].lateral_target_m - d0) < 1e-9) EXPECT_EQ(info[i].rejection, Rejection::none) << "brake in lane";
+  }
+  EXPECT_EQ(braking, 8);
+  EXPECT_GE(feasible, 3);
 }
 
 TEST(Candidates, PastTheEndOfThePathContinuesStraight) {

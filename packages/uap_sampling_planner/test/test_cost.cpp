@@ -75,6 +75,50 @@ TEST(Cost, GoalTargetSkipsClosedAndUnreachableGoalStates) {
   EXPECT_FALSE(select_goal_target(goal, 0.0, 10.0, 13.0, 50.0, 3.0, c).has_goal);
 }
 
+// C_goal reads the closed loop's own goal check: a planned state counts when it is inside an area,
+// inside the window and inside the velocity / orientation intervals at its own time step.
+TEST(Cost, GoalReachIsTheGoalCheckOnEachPlannedState) {
+  core::PlanningGoal goal;
+  goal.dt_s = 0.1;
+  core::GoalState g;
+  g.step_lo = 12;
+  g.step_hi = 14;
+  g.areas.push_back(core::GoalArea::from_polygon({{20, -1}, {24, -1}, {24, 1}, {20, 1}}));
+  g.velocity = core::Interval{5.0, 15.0};
+  g.orientation = core::Interval{-0.2, 0.2};
+  goal.states.push_back(g);
+  const auto line = [](double v, double y, double yaw, double x0 = 19.0) {
+    core::Trajectory tr;
+    for (int k = 0; k <= 30; ++k) {
+      core::State s;
+      s.t_s = 1.0 + 0.1 * k;  // the cycle starts at step 10
+      s.x = x0 + v * 0.1 * k;
+      s.y = y;
+      s.yaw = yaw;
+      s.v = v;
+      tr.states.push_back(s);
+    }
+    return tr;
+  };
+  GoalReach reach;
+  reach.prepare(&goal);
+  EXPECT_EQ(reach.first_state(line(10.0, 0.0, 0.0)), 2);   // x = 20 at step 11 (early), 21 at step 12
+  EXPECT_EQ(reach.first_state(line(10.0, 1.5, 0.0)), -1);  // 0.5 m beside the area
+  EXPECT_EQ(reach.first_state(line(10.0, 0.0, 0.3)), -1);  // heading outside the interval
+  EXPECT_EQ(reach.first_state(line(20.0, 0.0, 0.0)), -1);  // too fast
+  EXPECT_EQ(reach.first_state(line(10.0, 0.0, 0.0, 0.0)), -1);  // x = 2 .. 4 while the window is open
+  EXPECT_EQ(reach.first_state(line(10.0, 0.0, 0.0, 18.0)), 2);   // x = 20 at step 12: on the edge counts
+  core::PlanningGoal second = goal;
+  second.states.push_back(g);
+  second.states.back().step_lo = 40;
+  second.states.back().step_hi = 50;
+  reach.prepare(&second);
+  EXPECT_EQ(reach.first_state(line(10.0, 0.0, 0.0)), 2);  // any one goal state
+  reach.prepare(nullptr);
+  EXPECT_FALSE(reach.active());
+  EXPECT_EQ(reach.first_state(line(10.0, 0.0, 0.0)), -1);
+}
+
 TEST(Cost, TargetAndTotal) {
   core::Trajectory tr;
   for (int k = 0; k <= 3; ++k) {
@@ -87,6 +131,9 @@ TEST(Cost, TargetAndTotal) {
   core::CostTerms t{0.1, 0.2, 2.0, 1.0, 0.0};
   total_cost(t, c);
   EXPECT_NEAR(t.total, 50 * 0.1 + 50 * 0.2 + 1.0 * 2.0 + 0.5 * 1.0, 1e-12);
+  t.goal = 1.0;
+  total_cost(t, c);
+  EXPECT_NEAR(t.total, 50 * 0.1 + 50 * 0.2 + 1.0 * 2.0 + 0.5 * 1.0 + 10.0 * 1.0, 1e-12);
 }
 
 }  // namespace uap::planning

@@ -371,10 +371,49 @@ std::optional<Route> find_route(const Scenario& scenario, const PlanningProblem&
 
 core::ReferencePath reference_path(const Route& route) { return core::ReferencePath(route.center_line); }
 
+namespace {
+
+/// `bound` moved by `offset` along its left normal (negative: to the right), point by point.
+std::vector<Vec2> shifted(const std::vector<Vec2>& bound, double offset) {
+  std::vector<Vec2> out = bound;
+  const std::size_t n = bound.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 t = bound[std::min(i + 1, n - 1)] - bound[i > 0 ? i - 1 : 0];
+    const double len = t.norm();
+    if (len > 1e-9) out[i] += offset * Vec2(-t.y(), t.x()) / len;
+  }
+  return out;
+}
+
+/// The first (at_end = false) or last point of `bound` moved by `length` away from the bound.
+void lengthened(std::vector<Vec2>& bound, bool at_end, double length) {
+  const std::size_t n = bound.size();
+  const Vec2 a = at_end ? bound[n - 2] : bound[1];
+  Vec2& p = at_end ? bound[n - 1] : bound[0];
+  const Vec2 d = p - a;
+  if (d.norm() > 1e-9) p += length * d / d.norm();
+}
+
+}  // namespace
+
 core::DrivableArea drivable_area(const Scenario& scenario) {
   std::vector<core::Polygon2> polys;
   polys.reserve(scenario.lanelets.size());
-  for (const auto& [id, l] : scenario.lanelets) polys.push_back(core::lanelet_polygon(l.left_bound, l.right_bound));
+  const double e = kLaneletSeamTolerance_m;
+  for (const auto& [id, l] : scenario.lanelets) {
+    if (l.left_bound.size() < 2 || l.right_bound.size() < 2) {
+      polys.push_back(core::lanelet_polygon(l.left_bound, l.right_bound));  // throws, naming the problem
+      continue;
+    }
+    std::vector<Vec2> left = l.adjacent_left ? shifted(l.left_bound, e) : l.left_bound;
+    std::vector<Vec2> right = l.adjacent_right ? shifted(l.right_bound, -e) : l.right_bound;
+    for (const bool at_end : {false, true}) {
+      if (at_end ? l.successors.empty() : l.predecessors.empty()) continue;
+      lengthened(left, at_end, e);
+      lengthened(right, at_end, e);
+    }
+    polys.push_back(core::lanelet_polygon(left, right));
+  }
   return core::DrivableArea(polys);
 }
 

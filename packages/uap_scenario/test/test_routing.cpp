@@ -255,5 +255,35 @@ TEST(Routing, DrivableAreaIsTheUnionOfLanelets) {
   EXPECT_NEAR(area.area(), 150.0 * 2 * kLane, 1e-6);
 }
 
+// Neighbours whose bounds miss each other by a few centimetres (as in the shared real files): the
+// seam closes for lanelets that say they are adjacent / connected, and only for them.
+TEST(Routing, DrivableAreaClosesSeamsBetweenConnectedLanelets) {
+  Scenario sc = two_lanes();
+  for (int id : {11, 12, 13}) {
+    for (auto* b : {&sc.lanelets.at(id).left_bound, &sc.lanelets.at(id).right_bound}) {
+      for (Vec2& p : *b) p.y() += 0.04;  // a 4 cm slit between the two lanes
+    }
+  }
+  for (Vec2& p : sc.lanelets.at(2).left_bound) p.x() += p.x() < 75.0 ? 0.05 : 0.0;  // and 5 cm between 1 and 2
+  for (Vec2& p : sc.lanelets.at(2).right_bound) p.x() += p.x() < 75.0 ? 0.05 : 0.0;
+  const core::OrientedBox changing_lanes{Vec2(25.0, kLane), 0.2, 4.5, 1.8};
+  const core::OrientedBox across_the_joint{Vec2(50.0, 1.75), 0.0, 4.5, 1.8};
+  const core::OrientedBox over_the_outer_edge{Vec2(25.0, 2 * kLane + 0.04 - 0.9 + 0.05), 0.0, 4.5, 1.8};  // 5 cm out
+  const core::DrivableArea area = drivable_area(sc);
+  EXPECT_TRUE(area.contains(changing_lanes));
+  EXPECT_TRUE(area.contains(across_the_joint));
+  EXPECT_FALSE(area.contains(over_the_outer_edge));  // the outer edge is not widened
+
+  for (auto& [id, l] : sc.lanelets) {
+    l.adjacent_left.reset();
+    l.adjacent_right.reset();
+    l.successors.clear();
+    l.predecessors.clear();
+  }
+  const core::DrivableArea unconnected = drivable_area(sc);
+  EXPECT_FALSE(unconnected.contains(changing_lanes));
+  EXPECT_FALSE(unconnected.contains(across_the_joint));
+}
+
 }  // namespace
 }  // namespace uap::scenario

@@ -1,4 +1,5 @@
-// The oracle predictor: recorded futures with a small fixed covariance.
+// The oracle predictor: recorded futures with a small fixed covariance (static obstacles: where
+// they stand, at every step).
 #include "uap_sim/oracle.hpp"
 
 #include <cmath>
@@ -15,12 +16,19 @@ OraclePredictor::OraclePredictor(const scenario::Scenario& scenario, core::Mat2 
     throw std::invalid_argument(std::string("OraclePredictor: the covariance ") + problem);
   }
   for (const auto& o : scenario.obstacles) {
-    if (o.role == scenario::ObstacleRole::dynamic_obstacle && o.initial_state) by_id_.emplace(o.id, &o);
+    if (known(o)) by_id_.emplace(o.id, &o);
   }
 }
 
+bool OraclePredictor::known(const scenario::Obstacle& o) {
+  return (o.role == scenario::ObstacleRole::dynamic_obstacle || o.role == scenario::ObstacleRole::static_obstacle) &&
+         o.initial_state.has_value();
+}
+
 bool OraclePredictor::add(core::PredictionSet& set, const scenario::Obstacle& o, int k0, int horizon_steps) const {
-  const auto now = o.state_at(k0);
+  const bool is_static = o.role == scenario::ObstacleRole::static_obstacle;
+  const auto state = [&](int k) { return is_static ? o.initial_state : o.state_at(k); };
+  const auto now = state(k0);
   if (!now) return false;
   core::ObstaclePrediction p(o.id, o.type, o.length(), o.width(), 1, 1, horizon_steps);
   p.set_weight(0, 0, 1.0);
@@ -28,7 +36,7 @@ bool OraclePredictor::add(core::PredictionSet& set, const scenario::Obstacle& o,
   p.set_initial_speed(std::abs(now->velocity));
   scenario::ObstacleState last = *now;
   for (int t = 0; t < horizon_steps; ++t) {
-    if (const auto s = o.state_at(k0 + t + 1)) last = *s;
+    if (const auto s = state(k0 + t + 1)) last = *s;
     core::Gaussian2& g = p.at(0, 0, t);
     g.mean = last.position;
     g.cov = covariance_;
@@ -58,7 +66,7 @@ core::PredictionSet OraclePredictor::predict_all(double t0_s, int horizon_steps,
   set.dt_s = dt_s;
   const int k0 = static_cast<int>(std::lround(t0_s / scenario_->dt));
   for (const auto& o : scenario_->obstacles) {
-    if (o.role == scenario::ObstacleRole::dynamic_obstacle && o.initial_state) (void)add(set, o, k0, horizon_steps);
+    if (known(o)) (void)add(set, o, k0, horizon_steps);
   }
   return set;
 }

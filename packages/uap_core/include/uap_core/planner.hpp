@@ -46,6 +46,9 @@ struct CostTerms {
   double target = 0.0;
   double global_path = 0.0;
   double total = 0.0;
+  /// C_goal: 1 when another candidate of the cycle reaches the goal within the horizon and this
+  /// one does not, else 0 (sampling planner; not a term of the paper's eq. 4).
+  double goal = 0.0;
 };
 
 struct Candidate {

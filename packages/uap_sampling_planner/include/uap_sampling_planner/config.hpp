@@ -33,7 +33,7 @@ struct EmergencyConfig {
   bool enabled = true;
   int lateral_targets = 8;       ///< lateral targets per set (braking, accelerating)
   double lateral_step_m = 0.5;   ///< spacing of the targets around the current offset
-  double deceleration_mps2 = 0;  ///< braking deceleration; 0 = the vehicle's a_max
+  double deceleration_mps2 = 0;  ///< braking deceleration; 0 = 0.9 x the vehicle's a_max
 };
 
 struct FeasibilityConfig {
@@ -63,6 +63,9 @@ struct CostConfig {
   double k_boundary = 50.0;        ///< k_b, weight of C_b (boundary harm, probability in [0, 1])
   double k_target = 1.0;           ///< k_t, weight of C_t [1/(m/s)]
   double k_global_path = 0.5;      ///< k_g, weight of C_g [1/m]
+  /// k_goal, weight of C_goal (1 for a candidate that misses the goal within the horizon while
+  /// another one reaches it; 0 disables the term)
+  double k_goal = 10.0;
   double boundary_harm_c = -4.591; ///< logistic intercept of the ignore-angle injury model
   double boundary_harm_k = 0.185;  ///< logistic slope [1/(m/s)]
   double preferred_speed_mps = 13.9;   ///< the desired speed is max(current, this) where the goal window allows

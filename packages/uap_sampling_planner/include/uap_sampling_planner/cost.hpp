@@ -10,6 +10,7 @@
 
 #include <limits>
 #include <optional>
+#include <vector>
 
 namespace uap::planning {
 
@@ -55,7 +56,26 @@ struct GoalTarget {
 /// C_t = |mean planned speed over states[1..] - desired speed| [m/s].
 [[nodiscard]] double target_cost(const core::Trajectory& trajectory, double desired_speed_mps);
 
-/// C = k_r C_r + k_b C_b + k_t C_t + k_g C_g, written into terms.total.
+/// Where a planned trajectory meets the goal: the closed loop's success check
+/// (core::PlanningGoal::check) applied to each planned state at its time step, with a box around
+/// each goal state's areas and its window ruling most states out before the polygon test.
+class GoalReach {
+ public:
+  /// `goal` may be null or empty (nothing is ever reached); it must outlive the calls to first_state.
+  void prepare(const core::PlanningGoal* goal);
+  /// Index of the first state of states[1..] that reaches the goal, -1 when none does.
+  [[nodiscard]] int first_state(const core::Trajectory& trajectory) const;
+  [[nodiscard]] bool active() const { return goal_ != nullptr; }
+
+ private:
+  struct Box {
+    double x_lo, x_hi, y_lo, y_hi;
+  };
+  const core::PlanningGoal* goal_ = nullptr;
+  std::vector<Box> boxes_;  // per goal state (unbounded without a position condition)
+};
+
+/// C = k_r C_r + k_b C_b + k_t C_t + k_g C_g + k_goal C_goal, written into terms.total.
 void total_cost(core::CostTerms& terms, const CostConfig& config);
 
 }  // namespace uap::planning

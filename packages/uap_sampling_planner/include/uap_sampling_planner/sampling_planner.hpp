@@ -4,6 +4,7 @@
 
 #include "uap_sampling_planner/candidates.hpp"
 #include "uap_sampling_planner/config.hpp"
+#include "uap_sampling_planner/cost.hpp"
 #include "uap_sampling_planner/feasibility.hpp"
 
 #include "uap_core/planner.hpp"
@@ -22,6 +23,7 @@ struct SamplingPlanDetails {
   int primary_count = 0;                ///< candidates [0, primary_count) are primary, the rest emergency
   double desired_speed_mps = 0.0;       ///< the speed C_t compares against
   GoalTarget target;                    ///< the goal state / area this cycle aimed at
+  bool goal_in_reach = false;           ///< some feasible candidate reaches the goal within the horizon (C_goal active)
   bool low_speed = false;               ///< the lateral profiles were planned over s
   int risk_evaluations = 0;             ///< candidates whose C_r was computed (fewer with selection.lazy_risk)
 };
@@ -56,6 +58,9 @@ class SamplingPlanner final : public core::TrajectoryPlanner {
  private:
   void check(const core::PlanningContext& context);
   void check_road_boundary(const core::PlanningContext& context);
+  /// reach_[i]: the first state of candidate i inside the goal (-1: none); goal_in_reach_: some
+  /// feasible candidate reaches it (C_goal then counts the others' misses).
+  void find_goal_reach(const core::PlanningContext& context);
   /// The cost terms without C_r (risk 0): a lower bound of the total.
   void evaluate_bound(std::size_t i);
   void evaluate_cost(std::size_t i, const core::PlanningContext& context, bool with_risk);
@@ -70,6 +75,9 @@ class SamplingPlanner final : public core::TrajectoryPlanner {
   std::vector<core::Vec2> headings_;  // unit heading of every candidate state (road-boundary check)
   std::vector<int> family_;           // scratch of the road-boundary check
   std::vector<int> off_road_;         // first off-road step per candidate
+  GoalReach goal_reach_;
+  std::vector<int> reach_;            // first state inside the goal per candidate, -1 when none
+  bool goal_in_reach_ = false;
   const core::ReferencePath* last_reference_ = nullptr;  // warm start of the ego's projection
   double last_s_ = -1.0;
   double last_t_ = 0.0;

@@ -55,7 +55,15 @@ struct RoutingOptions {
 /// The route's reference path (resampled, smoothed).
 [[nodiscard]] core::ReferencePath reference_path(const Route& route);
 
-/// The union of every lanelet polygon.
+/// How far drivable_area() widens a lanelet towards the lanelets it touches [m] (see there).
+inline constexpr double kLaneletSeamTolerance_m = 0.1;
+
+/// The union of every lanelet polygon. Real maps rarely make neighbours share their bounds
+/// exactly (gaps of millimetres to centimetres between adjacent lanes are common in the shared
+/// CommonRoad files), and an exact union keeps those gaps as slits that a footprint changing lanes
+/// "leaves the road" through. So each lanelet is widened by kLaneletSeamTolerance_m on a side that
+/// has an adjacent lanelet, and lengthened by it at an end that has a predecessor / successor:
+/// seams narrower than twice that close, the road's outer edges stay where the map puts them.
 [[nodiscard]] core::DrivableArea drivable_area(const Scenario& scenario);
 
 }  // namespace uap::scenario

@@ -24,10 +24,12 @@ class OraclePredictor final : public core::Predictor {
   /// obstacle's recording its last state is held. Obstacles the scenario does not know are left out.
   [[nodiscard]] core::PredictionSet predict(const std::vector<core::ObservedObstacle>& observed, double t0_s,
                                             int horizon_steps, double dt_s) override;
-  /// The true future of every dynamic obstacle present at the step of t0 (ground truth, no perception).
+  /// The true future of every dynamic obstacle present at the step of t0 and every static one (ground truth, no perception).
   [[nodiscard]] core::PredictionSet predict_all(double t0_s, int horizon_steps, double dt_s) const;
 
  private:
+  /// A dynamic or static obstacle with an initial state (what the oracle predicts).
+  [[nodiscard]] static bool known(const scenario::Obstacle& o);
   [[nodiscard]] bool add(core::PredictionSet& set, const scenario::Obstacle& o, int k0, int horizon_steps) const;
   const scenario::Scenario* scenario_;
   core::Mat2 covariance_;
