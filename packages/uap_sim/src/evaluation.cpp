@@ -325,23 +325,54 @@ std::vector<ScenarioResult> evaluate_file(const fs::path& file, const MethodSpec
   return out;
 }
 
+namespace {
+
+/// What makes two files the same benchmark: the benchmark ID, every planning problem's initial
+/// position, orientation and time (to the millimetre / milliradian), and the obstacle count. Format
+/// versions of one scenario agree on all of them; distinct scenarios that share an ID (the OSC
+/// files, all `ZAM_OpenDrive-1`; a variant with a pedestrian added) do not. Empty: no benchmark ID.
+std::string benchmark_key(const pugi::xml_document& doc) {
+  const pugi::xml_node root = doc.child("commonRoad");
+  std::string key = root.attribute("benchmarkID").as_string();
+  if (key.empty()) return key;
+  const auto number = [](const pugi::xml_node& n) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3f", n.text().as_double());
+    return std::string(buf);
+  };
+  int obstacles = 0;
+  for (const pugi::xml_node& c : root.children()) {
+    const std::string_view name = c.name();
+    if (name == "obstacle" || name == "dynamicObstacle" || name == "staticObstacle") ++obstacles;
+    if (name != "planningProblem") continue;
+    const pugi::xml_node init = c.child("initialState");
+    key += "|" + number(init.child("position").child("point").child("x")) + "," +
+           number(init.child("position").child("point").child("y")) + "," +
+           number(init.child("orientation").child("exact")) + "," + number(init.child("time").child("exact"));
+  }
+  return key + "|" + std::to_string(obstacles);
+}
+
+}  // namespace
+
 std::vector<fs::path> drop_duplicate_benchmarks(const std::vector<fs::path>& files, std::vector<std::string>* dropped) {
   std::map<std::string, fs::path> first;
   std::vector<fs::path> kept;
   for (const fs::path& f : files) {
     pugi::xml_document doc;
-    // Only the root element's attributes are needed: parse without the element bodies' text.
-    const pugi::xml_parse_result ok = doc.load_file(f.c_str(), pugi::parse_minimal);
-    const std::string id = ok ? doc.child("commonRoad").attribute("benchmarkID").as_string() : "";
-    if (id.empty()) {
+    const pugi::xml_parse_result ok = doc.load_file(f.c_str());
+    const std::string key = ok ? benchmark_key(doc) : "";
+    if (key.empty()) {
       kept.push_back(f);
       continue;
     }
-    const auto [it, inserted] = first.emplace(id, f);
+    const auto [it, inserted] = first.emplace(key, f);
     if (inserted) {
       kept.push_back(f);
     } else if (dropped != nullptr) {
-      dropped->push_back(f.filename().string() + ": benchmark ID " + id + " duplicates " + it->second.filename().string());
+      dropped->push_back(f.filename().string() + ": benchmark ID " +
+                         doc.child("commonRoad").attribute("benchmarkID").as_string() + ", initial states and obstacle count duplicate " +
+                         it->second.filename().string());
     }
   }
   return kept;

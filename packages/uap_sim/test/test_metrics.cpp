@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -143,6 +144,34 @@ TEST(Counts, EncodeAndAddRoundTripWithColonsInReasons) {
   EXPECT_EQ(back.at("nlp_failed"), 4);
   EXPECT_EQ(back.at("no_valid_candidate: best tier off_road"), 2);
   EXPECT_EQ(sim::encode_counts({}), "");
+}
+
+// The real suite holds one scenario in several format versions (count once) and distinct
+// scenarios sharing one benchmark ID (the OSC files: all kept).
+TEST(Duplicates, SameIdInitialStatesAndObstaclesCountOnce) {
+  const auto dir = std::filesystem::temp_directory_path() / ("uap_sim_duplicates_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& id, const std::string& x, int obstacles) {
+    std::ofstream f(dir / name);
+    f << "<?xml version=\"1.0\"?>\n<commonRoad benchmarkID=\"" << id << "\">\n";
+    for (int i = 0; i < obstacles; ++i) f << "  <obstacle id=\"" << 10 + i << "\"/>\n";
+    f << "  <planningProblem id=\"1\"><initialState><position><point><x>" << x
+      << "</x><y>2</y></point></position><orientation><exact>0</exact></orientation><time><exact>0</exact></time>"
+         "</initialState></planningProblem>\n</commonRoad>\n";
+    return dir / name;
+  };
+  const auto a = write("a_2018a.xml", "DEU_X-1_1_T-1", "5", 2);
+  const auto b = write("a_2020a.xml", "DEU_X-1_1_T-1", "5.0000", 2);      // the same, written differently
+  const auto c = write("osc_cutin.xml", "ZAM_OpenDrive-1", "5", 2);
+  const auto d = write("osc_overtake.xml", "ZAM_OpenDrive-1", "40", 2);   // another start
+  const auto e = write("a_pedestrian.xml", "DEU_X-1_1_T-1", "5", 3);       // one more obstacle
+  std::vector<std::string> dropped;
+  const auto kept = sim::drop_duplicate_benchmarks({a, b, c, d, e}, &dropped);
+  EXPECT_EQ(kept, (std::vector<std::filesystem::path>{a, c, d, e}));
+  ASSERT_EQ(dropped.size(), 1U);
+  EXPECT_NE(dropped[0].find("a_2020a.xml: benchmark ID DEU_X-1_1_T-1"), std::string::npos) << dropped[0];
+  EXPECT_NE(dropped[0].find("a_2018a.xml"), std::string::npos) << dropped[0];
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Seeds, ScenarioSeedDependsOnTheIdOnly) {

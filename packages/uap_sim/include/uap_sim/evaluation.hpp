@@ -80,8 +80,9 @@ struct EvaluationOutput {
                                                         PredictionMemo* memo = nullptr, int planning_problem = -1,
                                                         const std::filesystem::path& solutions_dir = {});
 
-/// Files whose benchmark ID an earlier file (in the given order) already has: the same scenario in
-/// several format versions counts once. Returns the kept files; `dropped` gets "file: duplicate of
+/// Files that an earlier file (in the given order) already holds: the same benchmark ID, the same
+/// planning problems' initial states and the same obstacle count, i.e. the same scenario in several
+/// format versions, counts once; distinct scenarios sharing an ID (the OSC files) are kept. Returns the kept files; `dropped` gets "file: duplicate of
 /// file" lines. A file that cannot be read is kept (its run reports the error).
 [[nodiscard]] std::vector<std::filesystem::path> drop_duplicate_benchmarks(const std::vector<std::filesystem::path>& files,
                                                                            std::vector<std::string>* dropped);
