@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace uap::sim {
@@ -26,6 +27,28 @@ double comfort_cost(const core::Trajectory& trajectory, const core::State& ego, 
   return weights.k_jerk * jerk / n + weights.k_steering_rate * steer / n;
 }
 
+double prediction_clearance(const core::Trajectory& trajectory, const core::PredictionSet& predictions,
+                            double ego_length_m) {
+  double out = std::numeric_limits<double>::infinity();
+  if (!(predictions.dt_s > 0.0)) return out;
+  const auto& st = trajectory.states;
+  for (const core::ObstaclePrediction& o : predictions.obstacles) {
+    const double reach = 0.5 * (ego_length_m + o.length_m());
+    for (std::size_t k = 1; k < st.size(); ++k) {
+      // prediction step t is at t0 + (t + 1) dt
+      const int t = static_cast<int>(std::lround((st[k].t_s - predictions.t0_s) / predictions.dt_s)) - 1;
+      if (t < 0 || t >= o.steps()) continue;
+      for (int m = 0; m < o.members(); ++m) {
+        for (int j = 0; j < o.modes(); ++j) {
+          const core::Vec2& mu = o.at(m, j, t).mean;
+          out = std::min(out, std::hypot(mu.x() - st[k].x, mu.y() - st[k].y) - reach);
+        }
+      }
+    }
+  }
+  return out;
+}
+
 RefinedPlanner::RefinedPlanner(planning::SamplingPlannerConfig sampling, refiner::RefinerConfig refiner)
     : sampling_(std::move(sampling)), refiner_(std::move(refiner)) {}
 
@@ -34,6 +57,13 @@ core::PlanResult RefinedPlanner::plan(const core::PlanningContext& ctx) {
   core::PlanResult result = sampling_.plan(ctx);
   if (result.status != core::PlanStatus::ok || result.trajectory.states.size() < 2) return result;
   const planning::SamplingPlanDetails& details = sampling_.last_details();
+  // The NLP has no goal terms: while the goal's window closes within the horizon, the lattice's
+  // selection (which C_goal made) is executed as it is.
+  if (details.target.has_goal && details.target.t_hi_s - ctx.ego.t_s <= sampling_.config().sampling.horizon_s) {
+    result.status = core::PlanStatus::fallback;
+    result.reason = "goal_window_within_horizon";
+    return result;
+  }
   const refiner::RefineResult refined =
       refiner_.refine(ctx, result.trajectory, details.desired_speed_mps, nullptr,
                       [this](double s) { return sampling_.lateral_target_m(s); });
@@ -52,6 +82,20 @@ core::PlanResult RefinedPlanner::plan(const core::PlanningContext& ctx) {
   // The sampled selection's cost under the same terms (candidates may not be kept in the result),
   // both with the comfort the NLP traded eq. 4 against.
   const planning::SamplingPlanner::Score sampled = sampling_.score(ctx, result.trajectory);
+  // Never less safe than the sampled selection: comfort may not buy risk (the NLP weighs its own
+  // risk term against comfort; the method's model decides here).
+  if (sampled.rejection == planning::Rejection::none && mine.cost.risk > sampled.cost.risk) {
+    return finish(core::PlanStatus::fallback, "riskier_than_sampled");
+  }
+  // ... nor may it bring the ego closer to a predicted obstacle than the sampled plan does, once
+  // that gap is under kRefinedClearance_m (a tiny covariance makes both risks ~0 at any gap).
+  if (sampled.rejection == planning::Rejection::none && ctx.predictions != nullptr) {
+    const double gap_sampled = prediction_clearance(result.trajectory, *ctx.predictions, ctx.vehicle.length_m);
+    const double gap_refined = prediction_clearance(refined.trajectory, *ctx.predictions, ctx.vehicle.length_m);
+    if (gap_refined < std::min(gap_sampled, kRefinedClearance_m)) {
+      return finish(core::PlanStatus::fallback, "closer_than_sampled");
+    }
+  }
   const double L = ctx.vehicle.wheelbase_m();
   const refiner::ComparisonConfig& cmp = refiner_.config().comparison;
   const double refined_total = mine.cost.total + comfort_cost(refined.trajectory, ctx.ego, L, cmp);

@@ -174,13 +174,55 @@ TEST(Methods, TheRefinedPlannerRunsAnyMethodAndNamesEveryFallback) {
     for (const auto& [why, n] : reasons) {
       counted += n;
       EXPECT_TRUE(why == "nlp_failed" || why == "cpu_limit" || why == "worse_than_sampled" ||
-                  why.rfind("infeasible_after_check/", 0) == 0 || why.rfind("no_valid_candidate", 0) == 0)
+                  why == "riskier_than_sampled" || why == "closer_than_sampled" ||
+                  why == "goal_window_within_horizon" || why.rfind("infeasible_after_check/", 0) == 0 ||
+                  why.rfind("no_valid_candidate", 0) == 0)
           << why;
     }
     EXPECT_EQ(counted, r.fallback_steps);
   }
   EXPECT_GT(planned, 0);
   fs::remove_all(dir);
+}
+
+// Issue 18 item 8: on ZAM_Tjunction-1_1_T-1 the refined planner drove into the traffic the sampling
+// planner avoids (the refinement hugged the predicted cars, whose tiny oracle covariance gives
+// both plans ~0 risk, and the lattice found nothing valid from there). Refinements that come
+// closer than the sampled plan, or carry more risk, are now refused.
+TEST(Methods, TheRefinedPlannerIsNotLessSafeOnTheRealTJunction) {
+  const fs::path file = fs::path(UAP_REPO_ROOT) / "../shared/scenarios/commonroad/ZAM_Tjunction-1_1_T-1.xml";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " (../shared) is not here";
+  const auto reg = sim::MethodRegistry::load(methods_file());
+  for (const char* method : {"cv", "oracle"}) {
+    const auto sampled = sim::evaluate_one(file, reg.spec(method), "sampling", sim::perception_preset("ideal"));
+    const auto refined = sim::evaluate_one(file, reg.spec(method), "refined", sim::perception_preset("ideal"));
+    ASSERT_EQ(sampled.outcome, "success") << method << ": " << sampled.failure_cause;
+    EXPECT_EQ(refined.outcome, "success") << method << ": " << refined.failure_cause;
+    std::map<std::string, int> reasons;
+    sim::add_counts(refined.fallback_reasons, reasons);
+    EXPECT_GT(reasons["closer_than_sampled"] + reasons["riskier_than_sampled"], 0) << method << ": the guard never fired";
+  }
+}
+
+TEST(Methods, PredictionClearanceIsTheGapToThePredictedMeansAtTheSameSteps) {
+  uap::core::PredictionSet ps;
+  ps.t0_s = 1.0;
+  ps.dt_s = 0.1;
+  uap::core::ObstaclePrediction o(7, uap::core::ObstacleType::car, 4.0, 2.0, 1, 1, 3);
+  o.set_weight(0, 0, 1.0);
+  for (int t = 0; t < 3; ++t) o.at(0, 0, t).mean = uap::core::Vec2(20.0 - 2.0 * t, 0.0);  // 20, 18, 16 at t0 + 0.1 .. 0.3
+  ps.obstacles.push_back(o);
+  uap::core::Trajectory tr;
+  for (int k = 0; k <= 3; ++k) {
+    uap::core::State s;
+    s.t_s = 1.0 + 0.1 * k;
+    s.x = 1.0 * k;  // 0 .. 3
+    tr.states.push_back(s);
+  }
+  // closest at k = 3: 16 - 3 = 13 m between centres, minus (4.5 + 4) / 2
+  EXPECT_NEAR(sim::prediction_clearance(tr, ps, 4.5), 13.0 - 4.25, 1e-9);
+  ps.obstacles.clear();
+  EXPECT_TRUE(std::isinf(sim::prediction_clearance(tr, ps, 4.5)));
 }
 
 TEST(Methods, SharedPredictionsChangeNoResultAndCountTheirComputeTime) {

@@ -17,6 +17,15 @@ namespace uap::sim {
 [[nodiscard]] double comfort_cost(const core::Trajectory& trajectory, const core::State& ego, double wheelbase_m,
                                   const refiner::ComparisonConfig& weights);
 
+/// The least gap between the planned states and the predicted obstacle means at the same steps
+/// (every member and mode): centre distance minus half the ego's and the obstacle's lengths [m];
+/// +inf without predictions in the horizon.
+[[nodiscard]] double prediction_clearance(const core::Trajectory& trajectory, const core::PredictionSet& predictions,
+                                          double ego_length_m);
+
+/// Below this gap to a predicted obstacle the refined trajectory may not come closer than the sampled one [m].
+inline constexpr double kRefinedClearance_m = 5.0;
+
 class RefinedPlanner final : public core::TrajectoryPlanner {
  public:
   RefinedPlanner(planning::SamplingPlannerConfig sampling, refiner::RefinerConfig refiner);
@@ -25,8 +34,11 @@ class RefinedPlanner final : public core::TrajectoryPlanner {
   /// The sampled plan when the sampling planner found no ok plan (fallback / emergency tiers are
   /// not refined), or with `reason` nlp_failed | cpu_limit (Ipopt did not converge),
   /// infeasible_after_check/<check> (the refined trajectory fails that check of the sampling
-  /// planner) or worse_than_sampled (its eq. 4 cost plus comfort_cost is higher) and status `fallback`; otherwise the
-  /// refined trajectory, status `ok`.
+  /// planner), riskier_than_sampled (a higher C_r under the method's risk model), closer_than_sampled
+  /// (prediction_clearance below both the sampled plan's and kRefinedClearance_m),
+  /// goal_window_within_horizon (not refined: the NLP knows no goal) or worse_than_sampled (its
+  /// eq. 4 cost plus comfort_cost is higher) and status `fallback`; otherwise the refined
+  /// trajectory, status `ok`.
   /// timings.refine_ms is the Ipopt solve.
   [[nodiscard]] core::PlanResult plan(const core::PlanningContext& context) override;
 
