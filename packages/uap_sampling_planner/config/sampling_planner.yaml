@@ -37,7 +37,7 @@ sampling_planner:
     k_boundary: 50.0                # k_b, weight of C_b (boundary injury probability) [1]
     k_target: 1.0                   # k_t, weight of C_t [1/(m/s)]
     k_global_path: 0.5              # k_g, weight of C_g (mean |d|) [1/m]
-    k_goal: 10.0                    # weight of C_goal (1 = misses the goal within the horizon while another candidate reaches it; 0 = off) [1]
+    k_goal: 10.0                    # weight of C_goal: while some candidate reaches the goal within the horizon, 1 = misses it, 0.5 k/N = reaches it at state k of N; 0 = off [1]
     boundary_harm_c: -4.591         # ignore-angle logistic intercept [1]
     boundary_harm_k: 0.185          # ignore-angle logistic slope [1/(m/s)]
     preferred_speed_mps: 13.9       # desired speed max(current, this) where the goal window allows [m/s]

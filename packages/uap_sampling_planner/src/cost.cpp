@@ -182,6 +182,12 @@ int GoalReach::first_state(const core::Trajectory& trajectory) const {
   return -1;
 }
 
+double goal_cost(bool goal_in_reach, int first_state, int horizon_steps) {
+  if (!goal_in_reach) return 0.0;
+  if (first_state < 0) return 1.0;
+  return 0.5 * static_cast<double>(first_state) / static_cast<double>(std::max(horizon_steps, 1));
+}
+
 void total_cost(core::CostTerms& terms, const CostConfig& config) {
   terms.total = config.k_risk * terms.risk + config.k_boundary * terms.boundary + config.k_target * terms.target +
                 config.k_global_path * terms.global_path + config.k_goal * terms.goal;

@@ -167,7 +167,7 @@ void SamplingPlanner::evaluate_bound(std::size_t i) {
                    : 0.0;
   t.target = target_cost(c.trajectory, details_.desired_speed_mps);
   t.global_path = info.mean_abs_offset_m;
-  t.goal = goal_in_reach_ && reach_[i] < 0 ? 1.0 : 0.0;
+  t.goal = goal_cost(goal_in_reach_, reach_[i], config_.horizon_steps());
   total_cost(t, config_.cost);
 }
 
@@ -309,7 +309,7 @@ SamplingPlanner::Score SamplingPlanner::score(const core::PlanningContext& ctx, 
     }
   }
   t.global_path = n > 0 ? sum / n : 0.0;
-  t.goal = goal_in_reach_ && goal_reach_.first_state(tr) < 0 ? 1.0 : 0.0;
+  t.goal = goal_cost(goal_in_reach_, goal_in_reach_ ? goal_reach_.first_state(tr) : -1, config_.horizon_steps());
   total_cost(t, config_.cost);
   return out;
 }

@@ -119,6 +119,15 @@ TEST(Cost, GoalReachIsTheGoalCheckOnEachPlannedState) {
   EXPECT_EQ(reach.first_state(line(10.0, 0.0, 0.0)), -1);
 }
 
+TEST(Cost, GoalCostPrefersAnEarlierArrivalAndCountsNothingWhenNoneArrives) {
+  EXPECT_EQ(goal_cost(false, -1, 30), 0.0);  // nobody reaches it this cycle: no term
+  EXPECT_EQ(goal_cost(false, 5, 30), 0.0);
+  EXPECT_EQ(goal_cost(true, -1, 30), 1.0);
+  EXPECT_NEAR(goal_cost(true, 30, 30), 0.5, 1e-12);
+  EXPECT_NEAR(goal_cost(true, 3, 30), 0.05, 1e-12);
+  EXPECT_LT(goal_cost(true, 3, 30), goal_cost(true, 4, 30));
+}
+
 TEST(Cost, TargetAndTotal) {
   core::Trajectory tr;
   for (int k = 0; k <= 3; ++k) {

@@ -46,8 +46,9 @@ struct CostTerms {
   double target = 0.0;
   double global_path = 0.0;
   double total = 0.0;
-  /// C_goal: 1 when another candidate of the cycle reaches the goal within the horizon and this
-  /// one does not, else 0 (sampling planner; not a term of the paper's eq. 4).
+  /// C_goal (sampling planner; not a term of the paper's eq. 4): while some candidate of the cycle
+  /// reaches the goal within the horizon, 1 for one that does not, 0.5 k / N for one that first does
+  /// at its state k of N; else 0.
   double goal = 0.0;
 };
 

@@ -63,8 +63,8 @@ struct CostConfig {
   double k_boundary = 50.0;        ///< k_b, weight of C_b (boundary harm, probability in [0, 1])
   double k_target = 1.0;           ///< k_t, weight of C_t [1/(m/s)]
   double k_global_path = 0.5;      ///< k_g, weight of C_g [1/m]
-  /// k_goal, weight of C_goal (1 for a candidate that misses the goal within the horizon while
-  /// another one reaches it; 0 disables the term)
+  /// k_goal, weight of C_goal: while some candidate reaches the goal within the horizon, 1 for a
+  /// candidate that does not, 0.5 k / N for one that first does at its state k of N; 0 disables it
   double k_goal = 10.0;
   double boundary_harm_c = -4.591; ///< logistic intercept of the ignore-angle injury model
   double boundary_harm_k = 0.185;  ///< logistic slope [1/(m/s)]

@@ -75,6 +75,12 @@ class GoalReach {
   std::vector<Box> boxes_;  // per goal state (unbounded without a position condition)
 };
 
+/// C_goal of a plan whose first state inside the goal is `first_state` (-1: none) of
+/// `horizon_steps`: 0 when no candidate of the cycle reaches the goal (`goal_in_reach` false), else
+/// 1 for a miss and 0.5 first_state / horizon_steps for a reach (earlier, cheaper: a plan that
+/// reaches at its last state slides out of reach as the horizon recedes).
+[[nodiscard]] double goal_cost(bool goal_in_reach, int first_state, int horizon_steps);
+
 /// C = k_r C_r + k_b C_b + k_t C_t + k_g C_g + k_goal C_goal, written into terms.total.
 void total_cost(core::CostTerms& terms, const CostConfig& config);
 
