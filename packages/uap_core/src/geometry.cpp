@@ -2,6 +2,7 @@
 #include "uap_core/geometry.hpp"
 #include "uap_core/vehicle.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -43,6 +44,29 @@ double signed_area(const Polygon2& p) {
     a += u.x() * w.y() - w.x() * u.y();
   }
   return 0.5 * a;
+}
+
+double segment_distance(const Vec2& a, const Vec2& b, const Vec2& p) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + u * ab - p).norm();
+}
+
+void ring_crossing(const Vec2& a, const Vec2& b, const Vec2& p, bool& inside, bool& on_edge) {
+  if ((a.y() > p.y()) != (b.y() > p.y())) {
+    const double x = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+    if (x > p.x()) inside = !inside;
+  }
+  if (!on_edge && segment_distance(a, b, p) <= kOnEdge_m) on_edge = true;
+}
+
+bool point_in_ring(const Polygon2& ring, const Vec2& p) {
+  if (ring.size() < 3) return false;
+  bool inside = false;
+  bool on_edge = false;
+  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) ring_crossing(ring[j], ring[i], p, inside, on_edge);
+  return inside || on_edge;
 }
 
 double VehicleParameters::max_curvature() const { return std::tan(max_steer_rad) / wheelbase_m(); }

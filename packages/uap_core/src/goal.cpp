@@ -13,27 +13,6 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-bool point_in_ring(const Polygon2& ring, const Vec2& p) {
-  bool inside = false;
-  const std::size_t n = ring.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Vec2& a = ring[i];
-    const Vec2& b = ring[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      inside = !inside;
-    }
-  }
-  return inside;
-}
-
-double segment_distance(const Vec2& a, const Vec2& b, const Vec2& p) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + u * ab - p).norm();
-}
-
 }  // namespace
 
 bool orientation_in(const Interval& iv, double yaw) {
@@ -67,13 +46,7 @@ GoalArea GoalArea::circle(const Vec2& center, double radius_m) {
 
 bool GoalArea::contains(const Vec2& p) const {
   if (polygon.empty()) return (p - center).norm() <= radius_m;
-  if (polygon.size() < 3) return false;
-  if (point_in_ring(polygon, p)) return true;
-  // On the boundary counts as inside (CommonRoad's shapes are closed sets).
-  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
-    if (segment_distance(polygon[j], polygon[i], p) <= 1e-9) return true;
-  }
-  return false;
+  return point_in_ring(polygon, p);  // boundary inclusive
 }
 
 double GoalArea::distance(const Vec2& p) const {

@@ -67,6 +67,23 @@ TEST(SignedArea, SignFollowsOrientation) {
   EXPECT_DOUBLE_EQ(signed_area(Polygon2{{0, 0}, {1, 1}}), 0.0);
 }
 
+// The one point-in-polygon test of the code base (goal areas, lanelet lookups, goal shapes).
+TEST(PointInRing, EvenOddWithTheBoundaryInside) {
+  const Polygon2 l_shape{{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 3}, {0, 3}};  // concave, either orientation
+  for (const Polygon2& ring : {l_shape, Polygon2(l_shape.rbegin(), l_shape.rend())}) {
+    EXPECT_TRUE(point_in_ring(ring, Vec2(0.5, 2.5)));
+    EXPECT_TRUE(point_in_ring(ring, Vec2(3.5, 0.5)));
+    EXPECT_FALSE(point_in_ring(ring, Vec2(2.0, 2.0)));  // in the notch
+    EXPECT_TRUE(point_in_ring(ring, Vec2(2.0, 1.0)));   // on the notch's edge
+    EXPECT_TRUE(point_in_ring(ring, Vec2(4.0, 0.0)));   // on a corner
+    EXPECT_FALSE(point_in_ring(ring, Vec2(4.0 + 1e-6, 0.5)));
+  }
+  EXPECT_FALSE(point_in_ring(Polygon2{{0, 0}, {1, 1}}, Vec2(0.5, 0.5)));
+  EXPECT_NEAR(segment_distance(Vec2(0, 0), Vec2(2, 0), Vec2(1, 1)), 1.0, 1e-12);
+  EXPECT_NEAR(segment_distance(Vec2(0, 0), Vec2(2, 0), Vec2(3, 0)), 1.0, 1e-12);
+  EXPECT_NEAR(segment_distance(Vec2(1, 1), Vec2(1, 1), Vec2(1, 3)), 2.0, 1e-12);
+}
+
 TEST(Vehicle, CommonRoadTypes) {
   const auto ford = commonroad_vehicle(1);
   const auto bmw = commonroad_vehicle(2);

@@ -8,25 +8,11 @@
 namespace uap::scenario::detail {
 namespace {
 
-constexpr double kOnEdge = 1e-9;
+using core::kOnEdge_m;
+using core::ring_crossing;
+using core::segment_distance;
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-double segment_distance(const Vec2& a, const Vec2& b, const Vec2& p) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + u * ab - p).norm();
-}
-
-// One edge's contribution to the crossing count; sets `on_edge` when p lies on it.
-void crossing(const Vec2& a, const Vec2& b, const Vec2& p, bool& inside, bool& on_edge) {
-  if ((a.y() > p.y()) != (b.y() > p.y())) {
-    const double x = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-    if (x > p.x()) inside = !inside;
-  }
-  if (!on_edge && segment_distance(a, b, p) <= kOnEdge) on_edge = true;
-}
 
 bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
   const double d1 = cross(b - a, c - a);
@@ -34,8 +20,8 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
   const double d3 = cross(d - c, a - c);
   const double d4 = cross(d - c, b - c);
   if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
-  return segment_distance(a, b, c) <= kOnEdge || segment_distance(a, b, d) <= kOnEdge ||
-         segment_distance(c, d, a) <= kOnEdge || segment_distance(c, d, b) <= kOnEdge;
+  return segment_distance(a, b, c) <= kOnEdge_m || segment_distance(a, b, d) <= kOnEdge_m ||
+         segment_distance(c, d, a) <= kOnEdge_m || segment_distance(c, d, b) <= kOnEdge_m;
 }
 
 }  // namespace
@@ -58,24 +44,16 @@ Box bounding_box(const Lanelet& l) {
   return a;
 }
 
-bool point_in_ring(const std::vector<Vec2>& ring, const Vec2& p) {
-  if (ring.size() < 3) return false;
-  bool inside = false;
-  bool on_edge = false;
-  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) crossing(ring[j], ring[i], p, inside, on_edge);
-  return inside || on_edge;
-}
-
 bool point_in_lanelet(const Lanelet& l, const Vec2& p) {
   const auto& L = l.left_bound;
   const auto& R = l.right_bound;
   if (L.empty() || R.empty()) return false;
   bool inside = false;
   bool on_edge = false;
-  for (std::size_t i = 1; i < L.size(); ++i) crossing(L[i - 1], L[i], p, inside, on_edge);
-  crossing(L.back(), R.back(), p, inside, on_edge);
-  for (std::size_t i = R.size() - 1; i > 0; --i) crossing(R[i], R[i - 1], p, inside, on_edge);
-  crossing(R.front(), L.front(), p, inside, on_edge);
+  for (std::size_t i = 1; i < L.size(); ++i) ring_crossing(L[i - 1], L[i], p, inside, on_edge);
+  ring_crossing(L.back(), R.back(), p, inside, on_edge);
+  for (std::size_t i = R.size() - 1; i > 0; --i) ring_crossing(R[i], R[i - 1], p, inside, on_edge);
+  ring_crossing(R.front(), L.front(), p, inside, on_edge);
   return inside || on_edge;
 }
 
@@ -103,9 +81,9 @@ bool point_in_shape(const Shape& s, const Vec2& p) {
     const double sn = std::sin(r->orientation);
     const double along = c * d.x() + sn * d.y();
     const double across = -sn * d.x() + c * d.y();
-    return std::abs(along) <= 0.5 * r->length + kOnEdge && std::abs(across) <= 0.5 * r->width + kOnEdge;
+    return std::abs(along) <= 0.5 * r->length + kOnEdge_m && std::abs(across) <= 0.5 * r->width + kOnEdge_m;
   }
-  if (const auto* c = std::get_if<Circle>(&s)) return (p - c->center).norm() <= c->radius + kOnEdge;
+  if (const auto* c = std::get_if<Circle>(&s)) return (p - c->center).norm() <= c->radius + kOnEdge_m;
   return point_in_ring(std::get<Polygon>(s).points, p);
 }
 

@@ -3,6 +3,8 @@
 
 #include "uap_scenario/model.hpp"
 
+#include "uap_core/geometry.hpp"
+
 #include <vector>
 
 namespace uap::scenario::detail {
@@ -22,8 +24,7 @@ struct Box {
 [[nodiscard]] Box bounding_box(const std::vector<Vec2>& pts);
 [[nodiscard]] Box bounding_box(const Lanelet& l);
 
-/// Even-odd crossing test; points on the boundary count as inside. `ring` is not closed.
-[[nodiscard]] bool point_in_ring(const std::vector<Vec2>& ring, const Vec2& p);
+using core::point_in_ring;  // even-odd, boundary inclusive (uap_core geometry.hpp)
 /// The same on a lanelet's outline (left bound forward, right bound backward) without building it.
 [[nodiscard]] bool point_in_lanelet(const Lanelet& l, const Vec2& p);
 /// The lanelet outline as a ring.

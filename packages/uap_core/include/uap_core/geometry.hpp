@@ -62,4 +62,19 @@ struct OrientedBox {
 /// Signed area of a polygon (positive when counter-clockwise).
 [[nodiscard]] double signed_area(const Polygon2& p);
 
+/// Distance from p to the segment [a, b] [m].
+[[nodiscard]] double segment_distance(const Vec2& a, const Vec2& b, const Vec2& p);
+
+/// Points within this distance of a ring's edge count as on it [m].
+inline constexpr double kOnEdge_m = 1e-9;
+
+/// Is p inside the ring (not closed: the last vertex connects to the first)? Even-odd crossing
+/// test; points on the boundary (within kOnEdge_m) count as inside, as CommonRoad's shapes are
+/// closed sets. False for fewer than 3 vertices.
+[[nodiscard]] bool point_in_ring(const Polygon2& ring, const Vec2& p);
+
+/// One edge's part of point_in_ring: flips `inside` when the edge crosses the ray from p towards
+/// +x, sets `on_edge` when p lies on it (for outlines walked without building the ring).
+void ring_crossing(const Vec2& a, const Vec2& b, const Vec2& p, bool& inside, bool& on_edge);
+
 }  // namespace uap::core
