@@ -77,6 +77,27 @@ double VehicleParameters::max_acceleration(double v_mps) const {
   return a_max_mps2;
 }
 
+Trajectory emergency_braking(const State& ego, const VehicleParameters& vehicle, int steps, double dt_s) {
+  Trajectory t;
+  t.dt_s = dt_s;
+  State s = ego;
+  s.v = std::max(s.v, 0.0);
+  t.states.push_back(s);
+  const double decel = vehicle.a_max_mps2;
+  for (int i = 0; i < std::max(steps, 1); ++i) {
+    const double v_next = std::max(0.0, s.v - decel * dt_s);
+    const double ds = 0.5 * (s.v + v_next) * dt_s;
+    s.a = v_next > 0.0 || s.v > 0.0 ? -(s.v - v_next) / dt_s : 0.0;
+    s.x += ds * std::cos(s.yaw);
+    s.y += ds * std::sin(s.yaw);
+    s.yaw += ds * s.curvature;
+    s.v = v_next;
+    s.t_s += dt_s;
+    t.states.push_back(s);
+  }
+  return t;
+}
+
 VehicleParameters commonroad_vehicle(int type_id) {
   VehicleParameters p;
   p.a_max_mps2 = 11.5;

@@ -84,6 +84,28 @@ TEST(PointInRing, EvenOddWithTheBoundaryInside) {
   EXPECT_NEAR(segment_distance(Vec2(1, 1), Vec2(1, 1), Vec2(1, 3)), 2.0, 1e-12);
 }
 
+TEST(Vehicle, EmergencyBrakingStopsAlongTheHeldCurvature) {
+  const VehicleParameters bmw = commonroad_vehicle(2);
+  State ego;
+  ego.t_s = 2.0;
+  ego.v = 11.5;  // one second to stop at a_max 11.5
+  ego.curvature = 0.02;
+  const Trajectory t = emergency_braking(ego, bmw, 30, 0.1);
+  ASSERT_EQ(t.states.size(), 31U);
+  EXPECT_DOUBLE_EQ(t.states.front().v, 11.5);
+  EXPECT_NEAR(t.states[5].v, 11.5 - 11.5 * 0.5, 1e-9);
+  EXPECT_NEAR(t.states[5].a, -11.5, 1e-9);
+  EXPECT_NEAR(t.states[10].v, 0.0, 1e-9);
+  EXPECT_NEAR(t.states.back().t_s, 5.0, 1e-9);
+  // stopping distance v^2 / 2a = 5.75 m along an arc of curvature 0.02: heading 0.115 rad on
+  const State& end = t.states.back();
+  EXPECT_NEAR(end.yaw, 0.02 * 5.75, 1e-9);
+  EXPECT_NEAR(std::hypot(end.x, end.y), 5.75, 0.05);
+  EXPECT_EQ(end.v, 0.0);
+  EXPECT_EQ(end.a, 0.0);
+  EXPECT_EQ(end.x, t.states[20].x);  // standing
+}
+
 TEST(Vehicle, CommonRoadTypes) {
   const auto ford = commonroad_vehicle(1);
   const auto bmw = commonroad_vehicle(2);

@@ -61,27 +61,6 @@ class ObservationCapture final : public core::Predictor {
   Link& link_;
 };
 
-/// Maximum deceleration along the current heading and curvature, from the ego state.
-core::Trajectory emergency_braking(const core::State& ego, const core::VehicleParameters& vehicle, int steps, double dt) {
-  core::Trajectory t;
-  t.dt_s = dt;
-  core::State s = ego;
-  t.states.push_back(s);
-  const double decel = vehicle.a_max_mps2;
-  for (int i = 0; i < std::max(steps, 1); ++i) {
-    const double v_next = std::max(0.0, s.v - decel * dt);
-    const double ds = 0.5 * (s.v + v_next) * dt;
-    s.a = s.v > 0.0 ? -decel : 0.0;
-    s.x += ds * std::cos(s.yaw);
-    s.y += ds * std::sin(s.yaw);
-    s.yaw += ds * s.curvature;
-    s.v = v_next;
-    s.t_s += dt;
-    t.states.push_back(s);
-  }
-  return t;
-}
-
 class RemotePlanner final : public core::TrajectoryPlanner {
  public:
   explicit RemotePlanner(Link& link) : link_(link) {}
@@ -115,7 +94,7 @@ class RemotePlanner final : public core::TrajectoryPlanner {
                   << seconds(o.timeouts.trajectory_deadline_s) << "; emergency braking\n";
       }
       core::PlanResult r;
-      r.trajectory = emergency_braking(ctx.ego, ctx.vehicle, in.horizon_steps, in.dt_s);
+      r.trajectory = core::emergency_braking(ctx.ego, ctx.vehicle, in.horizon_steps, in.dt_s);
       r.status = core::PlanStatus::emergency;
       r.reason = "dds_no_trajectory";
       link_.last_risk = -1.0;

@@ -24,30 +24,6 @@ double ms_since(Clock::time_point t0) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Straight braking along the current heading: the last-resort trajectory when the ego cannot be
-/// placed in the reference frame.
-core::Trajectory braking_in_place(const core::State& ego, const core::VehicleParameters& vehicle, int steps, double dt) {
-  core::Trajectory tr;
-  tr.dt_s = dt;
-  tr.states.resize(static_cast<std::size_t>(steps + 1));
-  tr.states[0] = ego;
-  const double v0 = std::max(ego.v, 0.0);
-  const double a = vehicle.a_max_mps2;
-  const double t_stop = v0 / a;
-  for (int k = 1; k <= steps; ++k) {
-    const double t = std::min(k * dt, t_stop);
-    const double s = v0 * t - 0.5 * a * t * t;
-    core::State& x = tr.states[static_cast<std::size_t>(k)];
-    x = ego;
-    x.t_s = ego.t_s + k * dt;
-    x.x = ego.x + s * std::cos(ego.yaw);
-    x.y = ego.y + s * std::sin(ego.yaw);
-    x.v = v0 - a * t;
-    x.a = k * dt < t_stop ? -a : 0.0;
-    x.curvature = 0.0;
-  }
-  return tr;
-}
 
 core::CandidateTier tier_of(Rejection r) {
   switch (r) {
@@ -329,7 +305,7 @@ core::PlanResult SamplingPlanner::plan(const core::PlanningContext& ctx) {
   try {
     fs = ctx.reference->to_frenet(ctx.ego, warm ? last_s_ : -1.0);
   } catch (const core::FrenetDomainError& e) {
-    result.trajectory = braking_in_place(ctx.ego, ctx.vehicle, steps, config_.sampling.dt_s);
+    result.trajectory = core::emergency_braking(ctx.ego, ctx.vehicle, steps, config_.sampling.dt_s);
     result.status = core::PlanStatus::failed;
     result.reason = std::string("ego_outside_reference_frame: ") + e.what();
     last_reference_ = nullptr;
@@ -402,7 +378,7 @@ core::PlanResult SamplingPlanner::plan(const core::PlanningContext& ctx) {
   if (best >= 0) {
     result.trajectory = candidates_[static_cast<std::size_t>(best)].trajectory;
   } else {
-    result.trajectory = braking_in_place(ctx.ego, ctx.vehicle, steps, config_.sampling.dt_s);
+    result.trajectory = core::emergency_braking(ctx.ego, ctx.vehicle, steps, config_.sampling.dt_s);
     if (result.reason.empty()) {
       result.status = core::PlanStatus::failed;
       result.reason = "no_candidate";

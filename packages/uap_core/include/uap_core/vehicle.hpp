@@ -26,6 +26,15 @@ struct VehicleParameters {
   [[nodiscard]] double max_acceleration(double v_mps) const;
 };
 
+struct State;
+struct Trajectory;
+
+/// The last-resort plan: full braking (a_max) from `ego` along its heading, the current curvature
+/// held, `steps` + 1 states at `dt_s` (states[0] = ego), standing once stopped. The sampling
+/// planner's fallback when no candidate is feasible and the DDS simulator's when no trajectory
+/// arrives in time.
+[[nodiscard]] Trajectory emergency_braking(const State& ego, const VehicleParameters& vehicle, int steps, double dt_s);
+
 /// CommonRoad vehicle type 1, 2 or 3 (Ford Escort, BMW 320i, VW Vanagon); throws std::invalid_argument.
 [[nodiscard]] VehicleParameters commonroad_vehicle(int type_id);
 
