@@ -313,9 +313,7 @@ void CandidateGenerator::generate(const core::ReferencePath& reference, const Fr
   const std::size_t stride = static_cast<std::size_t>(steps_ + 1);
   if (headings != nullptr) headings->resize(total * stride);
   const auto heading_row = [&](std::size_t c) { return headings != nullptr ? headings->data() + c * stride : nullptr; };
-  const double v_limit = config_.feasibility.max_speed_mps > 0.0
-                             ? std::min(config_.feasibility.max_speed_mps, vehicle.v_max_mps)
-                             : vehicle.v_max_mps;
+  const double v_limit = limits != nullptr ? limits->v_max_mps : FeasibilityLimits::from(vehicle, config_.feasibility).v_max_mps;
   const double a_range =
       config_.sampling.velocity_range_accel_mps2 > 0.0 ? config_.sampling.velocity_range_accel_mps2 : vehicle.a_max_mps2;
   plan_profiles(start, goal, v_limit, a_range);

@@ -317,9 +317,8 @@ core::PlanResult SamplingPlanner::plan(const core::PlanningContext& ctx) {
   last_t_ = ctx.ego.t_s;
   const FrenetStart start = FrenetStart::from(fs);
   details_.low_speed = start.s_dot < config_.sampling.low_speed_threshold_mps;
-  const double v_limit = config_.feasibility.max_speed_mps > 0.0
-                             ? std::min(config_.feasibility.max_speed_mps, ctx.vehicle.v_max_mps)
-                             : ctx.vehicle.v_max_mps;
+  const FeasibilityLimits limits = FeasibilityLimits::from(ctx.vehicle, config_.feasibility);
+  const double v_limit = limits.v_max_mps;
   const double v_now = std::max(fs.s_dot, 0.0);
   static const core::PlanningGoal kNoGoal;
   details_.target = select_goal_target(ctx.goal != nullptr ? *ctx.goal : kNoGoal, fs.s, v_now, ctx.ego.t_s, v_limit, ctx.vehicle.a_max_mps2, config_.cost);
@@ -327,7 +326,6 @@ core::PlanResult SamplingPlanner::plan(const core::PlanningContext& ctx) {
 
   // 1. Candidates.
   // Feasibility is checked per step while converting (the generator stops at an infeasible step).
-  const FeasibilityLimits limits = FeasibilityLimits::from(ctx.vehicle, config_.feasibility);
   generator_.generate(*ctx.reference, start, ctx.ego, ctx.vehicle, details_.target, candidates_, details_.info, &limits,
                       &headings_);
   result.timings.candidates_ms = ms_since(t_start);
