@@ -3,17 +3,13 @@
 cmake_minimum_required(VERSION 3.22)
 project(uap_dds VERSION 0.1.0 LANGUAGES CXX)
 
-include(CTest)  # before any find_package that might turn BUILD_TESTING off
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
-endif()
+find_package(uap_cmake REQUIRED)
+uap_package()
 
 find_package(uap_core REQUIRED)
 find_package(uap_scenario REQUIRED)
 find_package(uap_sim REQUIRED)
+find_package(uap_experiments REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -21,8 +17,6 @@ find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-get_filename_component(UAP_REPO_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
-include(GNUInstallDirs)
 
 # The IDL types, generated at build time (never committed).
 set(UAP_DDS_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/uap_dds/msg)
@@ -40,82 +34,44 @@ add_custom_command(
 # share folder, then the source tree.
 set(UAP_DDS_PROFILE_SOURCE "${UAP_REPO_ROOT}/third_party_configs/fastdds/uap_localhost.xml")
 
-add_library(uap_dds
-  ${UAP_DDS_GEN_SRC}
-  src/convert.cpp
-  src/session.cpp
-  src/node_options.cpp
-  src/sim_node.cpp
-  src/prediction_node.cpp
-  src/planner_node.cpp
-  src/launch.cpp
-)
-add_library(uap_dds::uap_dds ALIAS uap_dds)
+uap_add_library(uap_dds
+  SOURCES ${UAP_DDS_GEN_SRC} src/convert.cpp src/session.cpp src/node_options.cpp src/sim_node.cpp
+          src/prediction_node.cpp src/planner_node.cpp src/launch.cpp
+  PUBLIC uap_experiments::uap_experiments uap_sim::uap_sim uap_scenario::uap_scenario uap_core::uap_core fastrtps fastcdr
+         nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp)
 set_source_files_properties(${UAP_DDS_GEN_SRC} PROPERTIES COMPILE_OPTIONS "-w")
-target_compile_options(uap_dds PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
-target_include_directories(uap_dds PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
-  $<INSTALL_INTERFACE:include>)
+target_include_directories(uap_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 target_compile_definitions(uap_dds PRIVATE
   UAP_DDS_INSTALL_PROFILE="${CMAKE_INSTALL_PREFIX}/share/uap_dds/fastdds/uap_localhost.xml"
   UAP_DDS_SOURCE_PROFILE="${UAP_DDS_PROFILE_SOURCE}"
   UAP_DDS_INSTALL_BIN="${CMAKE_INSTALL_PREFIX}/bin"
   UAP_DDS_BUILD_BIN="${CMAKE_CURRENT_BINARY_DIR}")
-target_link_libraries(uap_dds
-  PUBLIC uap_sim::uap_sim uap_scenario::uap_scenario uap_core::uap_core fastrtps fastcdr nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp)
 
 # The three processes of the closed loop.
 foreach(node uap_sim_node uap_prediction_node uap_planner_node)
   add_executable(${node} src/${node}_main.cpp)
-  target_compile_options(${node} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+  target_compile_options(${node} PRIVATE ${UAP_WARNINGS})
   target_link_libraries(${node} PRIVATE uap_dds CLI11::CLI11)
 endforeach()
 
-include(CMakePackageConfigHelpers)
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${UAP_DDS_GEN_HDR} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/uap_dds/msg)
-install(DIRECTORY config/ DESTINATION share/uap_dds/config)
 install(FILES ${UAP_DDS_PROFILE_SOURCE} DESTINATION share/uap_dds/fastdds)
 install(TARGETS uap_sim_node uap_prediction_node uap_planner_node RUNTIME DESTINATION bin)
-install(TARGETS uap_dds EXPORT uap_ddsTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(EXPORT uap_ddsTargets NAMESPACE uap_dds:: DESTINATION share/uap_dds/cmake)
-configure_package_config_file(cmake/uap_ddsConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/uap_ddsConfig.cmake
-  INSTALL_DESTINATION share/uap_dds/cmake)
-write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/uap_ddsConfigVersion.cmake
-  COMPATIBILITY SameMajorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/uap_ddsConfig.cmake
-  ${CMAKE_CURRENT_BINARY_DIR}/uap_ddsConfigVersion.cmake
-  DESTINATION share/uap_dds/cmake)
+# Private dependencies of the static library still have to be found by whoever links it.
+uap_install_package(TARGETS uap_dds
+  DEPENDENCIES uap_core uap_scenario uap_sim uap_experiments fastcdr fastrtps nlohmann_json yaml-cpp
+  SHARE config)
 
+uap_add_tests(TESTS test_convert test_session test_closed_loop LIBS uap_dds TIMEOUT 300
+  DEFINITIONS UAP_REPO_ROOT="${UAP_REPO_ROOT}"
+              UAP_SHARED_SCENARIOS="${UAP_REPO_ROOT}/../shared/scenarios/commonroad"
+              UAP_DDS_NODE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 if(BUILD_TESTING)
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
   foreach(t test_convert test_session test_closed_loop)
-    add_executable(${t} test/${t}.cpp)
-    target_link_libraries(${t} PRIVATE uap_dds GTest::gtest_main)
-    target_compile_options(${t} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
-    target_compile_definitions(${t} PRIVATE
-      UAP_REPO_ROOT="${UAP_REPO_ROOT}"
-      UAP_SHARED_SCENARIOS="${UAP_REPO_ROOT}/../shared/scenarios/commonroad"
-      UAP_DDS_NODE_DIR="${CMAKE_CURRENT_BINARY_DIR}")
     add_dependencies(${t} uap_sim_node uap_prediction_node uap_planner_node)
-    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   endforeach()
 endif()
 
-find_package(benchmark QUIET)
-if(benchmark_FOUND)
-  add_executable(bench_dds bench/bench_dds.cpp)
-  target_link_libraries(bench_dds PRIVATE uap_dds benchmark::benchmark)
-  target_include_directories(bench_dds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  install(TARGETS bench_dds RUNTIME DESTINATION lib/uap_dds)
-  if(BUILD_TESTING)
-    add_test(NAME bench_dds_smoke COMMAND bench_dds --benchmark_min_time=0.001)
-    set_tests_properties(bench_dds_smoke PROPERTIES TIMEOUT 120 ENVIRONMENT "UAP_DDS_DOMAIN=117;UAP_DDS_BENCH_CYCLES=20")
-  endif()
-endif()
+uap_add_benchmark(bench_dds LIBS uap_dds INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}
+  TIMEOUT 120 ENVIRONMENT UAP_DDS_DOMAIN=117 UAP_DDS_BENCH_CYCLES=20)

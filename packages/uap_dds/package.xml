@@ -6,10 +6,12 @@
   <maintainer email="dev@uap.invalid">UAP developers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>cmake</buildtool_depend>
+  <buildtool_depend>uap_cmake</buildtool_depend>
   <buildtool_depend>fastddsgen</buildtool_depend>
   <depend>uap_core</depend>
   <depend>uap_scenario</depend>
   <depend>uap_sim</depend>
+  <depend>uap_experiments</depend>
   <depend>fastrtps</depend>
   <depend>fastcdr</depend>
   <depend>cli11</depend>

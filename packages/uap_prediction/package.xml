@@ -6,6 +6,7 @@
   <maintainer email="dev@uap.invalid">UAP developers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>cmake</buildtool_depend>
+  <buildtool_depend>uap_cmake</buildtool_depend>
   <depend>uap_core</depend>
   <depend>uap_scenario</depend>
   <depend>libtorch</depend>

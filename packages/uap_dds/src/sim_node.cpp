@@ -6,9 +6,9 @@
 #include "node_common.hpp"
 
 #include "uap_core/atomic_file.hpp"
-#include "uap_sim/evaluation.hpp"
+#include "uap_experiments/evaluation.hpp"
 #include "uap_sim/perception.hpp"
-#include "uap_sim/run_log.hpp"
+#include "uap_experiments/run_log.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -208,7 +208,7 @@ int run_sim_node(const NodeOptions& o) {
     if (method.risk != "none") remote.risk = "dds_relayed";
 
     sim::SimulationResult full;
-    sim::ScenarioResult r = sim::evaluate_one(o.scenario, remote, "", perception, nullptr, &full);
+    experiments::ScenarioResult r = experiments::evaluate_one(o.scenario, remote, "", perception, nullptr, &full);
     r.planner = (!o.planner.empty() && !method.planner_fixed) ? o.planner : method.planner;
 
     // Tell the others the run is over and wait until they have it (reliable, but only while we live).
@@ -235,10 +235,10 @@ int run_sim_node(const NodeOptions& o) {
       return broke ? kNodeFailed : kNodeBadInput;
     }
     nlohmann::json steps = nlohmann::json::array();
-    for (const auto& s : full.steps) steps.push_back(sim::step_json(s));
+    for (const auto& s : full.steps) steps.push_back(experiments::step_json(s));
     nlohmann::json driven = nlohmann::json::array();
     for (const auto& s : full.driven.states) driven.push_back({s.t_s, s.x, s.y, s.yaw, s.v, s.a, s.curvature});
-    emit(o, {{"outcome", sim::outcome_json(o.scenario.string(), r)}, {"steps", steps}, {"driven", driven}, {"dds", dds}});
+    emit(o, {{"outcome", experiments::outcome_json(o.scenario.string(), r)}, {"steps", steps}, {"driven", driven}, {"dds", dds}});
     if (o.verbose) std::cerr << kMe << ": " << r.scenario << ": " << r.outcome << " after " << link->cycle << " cycles\n";
     return kNodeOk;
   } catch (const std::exception& e) {

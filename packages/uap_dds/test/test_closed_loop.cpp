@@ -3,7 +3,7 @@
 // (the simulator brakes), missing peers and bad input (clear errors, bounded waits).
 #include "uap_dds/launch.hpp"
 #include "uap_dds/nodes.hpp"
-#include "uap_sim/evaluation.hpp"
+#include "uap_experiments/evaluation.hpp"
 #include "uap_sim/methods.hpp"
 #include "uap_sim/perception.hpp"
 
@@ -56,8 +56,8 @@ TEST_P(Equivalence, SameOutcomeAndEgoTrajectoryAsInProcess) {
   ASSERT_TRUE(fs::exists(c.file)) << c.file;
   const auto reg = sim::MethodRegistry::load(kMethods);
   sim::SimulationResult local;
-  const sim::ScenarioResult expected =
-      sim::evaluate_one(c.file, reg.spec(c.method), "", sim::perception_preset(c.perception), nullptr, &local);
+  const experiments::ScenarioResult expected =
+      experiments::evaluate_one(c.file, reg.spec(c.method), "", sim::perception_preset(c.perception), nullptr, &local);
   ASSERT_NE(expected.outcome, "error") << expected.error;
   ASSERT_NE(expected.outcome, "skipped") << expected.error;
 

@@ -1,7 +1,7 @@
 // Benchmarks: closed-loop overhead per step without the planner (20 obstacles, occlusion on), and
 // scenario generation per kind.
 #include "../test/scenes.hpp"
-#include "uap_sim/generator.hpp"
+#include "uap_generator/generator.hpp"
 #include "uap_sim/perception.hpp"
 #include "uap_sim/simulator.hpp"
 
@@ -71,10 +71,10 @@ void BM_PerceptionOcclusion20(benchmark::State& state) {
 BENCHMARK(BM_PerceptionOcclusion20)->Unit(benchmark::kMicrosecond);
 
 void BM_GenerateScenario(benchmark::State& state) {
-  const auto kind = static_cast<sim::ScenarioKind>(state.range(0));
+  const auto kind = static_cast<generator::ScenarioKind>(state.range(0));
   std::uint64_t seed = 1;
   for (auto _ : state) {
-    auto g = sim::generate_scenario(kind, seed++, "ZAM_UAPBench-1_1_T-1");
+    auto g = generator::generate_scenario(kind, seed++, "ZAM_UAPBench-1_1_T-1");
     benchmark::DoNotOptimize(g.scenario.obstacles.size());
   }
   state.SetLabel(std::string(sim::to_string(kind)));

@@ -10,7 +10,7 @@
 #include "uap_sim/oracle.hpp"
 #include "uap_sim/refined_planner.hpp"
 #include "uap_sim/replay_planner.hpp"
-#include "uap_sim/solution.hpp"
+#include "uap_generator/solution.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -31,13 +31,13 @@ std::unique_ptr<core::TrajectoryPlanner> make_solution_replay(const MethodSpec& 
   if (ctx.scenario_file.empty()) {
     throw std::runtime_error("method " + spec.name + ": needs the scenario's file to find its solution");
   }
-  const auto path = solution_path_for(ctx.scenario_file);
+  const auto path = generator::solution_path_for(ctx.scenario_file);
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
     throw std::runtime_error("method " + spec.name + ": no solution file " + path.string() +
                              " (the witness replays generated scenarios only)");
   }
-  Solution s = read_solution(path);
+  generator::Solution s = generator::read_solution(path);
   if (ctx.planning_problem_id >= 0 && s.planning_problem_id != ctx.planning_problem_id) {
     throw std::runtime_error(path.string() + ": solution is for planning problem " +
                              std::to_string(s.planning_problem_id) + ", not " + std::to_string(ctx.planning_problem_id));

@@ -2,7 +2,7 @@
 // (collision at the right step with the right obstacle, off-road, timeout, late).
 #include "scenes.hpp"
 #include "uap_scenario/io.hpp"
-#include "uap_sim/generator.hpp"
+#include "uap_generator/generator.hpp"
 #include "uap_sim/prediction_memo.hpp"
 #include "uap_sim/replay_planner.hpp"
 #include "uap_sim/simulator.hpp"
@@ -19,14 +19,14 @@ using namespace uap;
 
 struct Case {
   scenario::Scenario sc;
-  sim::Solution sol;
+  generator::Solution sol;
 };
 
-Case generated(sim::ScenarioKind kind, std::uint64_t seed) {
-  const auto g = sim::generate_scenario(kind, seed, "ZAM_UAPTest-1_1_T-1");
+Case generated(generator::ScenarioKind kind, std::uint64_t seed) {
+  const auto g = generator::generate_scenario(kind, seed, "ZAM_UAPTest-1_1_T-1");
   // Through the file formats, as the evaluation sees them.
   Case c{scenario::read_scenario_string(scenario::write_scenario_string(g.scenario), "generated"),
-         sim::read_solution_string(sim::write_solution_string(g.solution), "generated.solution")};
+         generator::read_solution_string(generator::write_solution_string(g.solution), "generated.solution")};
   return c;
 }
 
@@ -45,7 +45,7 @@ TEST(Outcome, NamesRoundTrip) {
 }
 
 TEST(ClosedLoop, WitnessReachesTheGoalInTime) {
-  const Case c = generated(sim::ScenarioKind::highway, 7);
+  const Case c = generated(generator::ScenarioKind::highway, 7);
   const auto r = replay(c, c.sol.trajectory);
   EXPECT_EQ(r.outcome, sim::Outcome::success);
   const auto& g = c.sc.planning_problems.front().goals.front();
@@ -56,7 +56,7 @@ TEST(ClosedLoop, WitnessReachesTheGoalInTime) {
 }
 
 TEST(FaultInjection, WitnessShiftedIntoAnObstacleCollidesAtThatStep) {
-  const Case c = generated(sim::ScenarioKind::highway, 11);
+  const Case c = generated(generator::ScenarioKind::highway, 11);
   const int k0 = 20;
   // An obstacle present at k0.
   const scenario::Obstacle* target = nullptr;
@@ -83,7 +83,7 @@ TEST(FaultInjection, WitnessShiftedIntoAnObstacleCollidesAtThatStep) {
 }
 
 TEST(FaultInjection, WitnessShiftedOffTheRoadIsOffRoad) {
-  const Case c = generated(sim::ScenarioKind::intersection, 5);
+  const Case c = generated(generator::ScenarioKind::intersection, 5);
   const int k0 = 15;
   core::Trajectory t = c.sol.trajectory;
   for (std::size_t k = k0; k < t.states.size(); ++k) {
@@ -97,7 +97,7 @@ TEST(FaultInjection, WitnessShiftedOffTheRoadIsOffRoad) {
 }
 
 TEST(FaultInjection, WitnessStoppedEarlyTimesOut) {
-  const Case c = generated(sim::ScenarioKind::highway, 3);
+  const Case c = generated(generator::ScenarioKind::highway, 3);
   const int k0 = 5;
   core::Trajectory t = c.sol.trajectory;
   const core::State hold = t.states[k0];

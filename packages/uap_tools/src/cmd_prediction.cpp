@@ -11,7 +11,7 @@
 #include "uap_prediction/network_predictor.hpp"
 #include "uap_prediction/training.hpp"
 #include "uap_sim/config_paths.hpp"
-#include "uap_sim/evaluation.hpp"
+#include "uap_experiments/evaluation.hpp"
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -108,7 +108,7 @@ class TrainDisplay {
     std::size_t done = finished_units_;
     for (const std::size_t d : done_in_task_) done += d;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    const std::string line = sim::progress_line(static_cast<int>(std::min(done, total_)), static_cast<int>(total_), el) + "  " +
+    const std::string line = core::progress_line(static_cast<int>(std::min(done, total_)), static_cast<int>(total_), el) + "  " +
                              who + " " + p.phase + " epoch " + std::to_string(p.epoch + 1) + "/" + std::to_string(p.epochs) +
                              " loss " + fmt(p.loss) + " val " + fmt(p.val_loss);
     if (interactive_) {

@@ -1,7 +1,7 @@
 // `uap info` and `uap render`.
 #include "commands.hpp"
 #include "info.hpp"
-#include "render.hpp"
+#include "uap_viz/scene_render.hpp"
 
 #include "uap_scenario/io.hpp"
 

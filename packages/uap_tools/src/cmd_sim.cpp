@@ -2,16 +2,16 @@
 #include "commands.hpp"
 
 #include "uap_scenario/io.hpp"
-#include "uap_sim/cases.hpp"
-#include "uap_sim/evaluation.hpp"
-#include "uap_sim/experiments.hpp"
-#include "uap_sim/generator.hpp"
+#include "uap_experiments/cases.hpp"
+#include "uap_experiments/evaluation.hpp"
+#include "uap_experiments/experiments.hpp"
+#include "uap_generator/generator.hpp"
 #include "uap_sim/methods.hpp"
-#include "uap_sim/metrics.hpp"
-#include "uap_sim/render.hpp"
-#include "uap_sim/run_log.hpp"
+#include "uap_experiments/metrics.hpp"
+#include "uap_viz/run_render.hpp"
+#include "uap_experiments/run_log.hpp"
 #include "uap_sim/simulator.hpp"
-#include "uap_sim/solution.hpp"
+#include "uap_generator/solution.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -52,12 +52,12 @@ struct GenerateArgs {
 
 int run_generate(const GenerateArgs& a) {
   try {
-    sim::DatasetRequest req;
+    generator::DatasetRequest req;
     req.out = a.out;
     req.seed = a.seed;
     req.jobs = std::max(1, a.jobs);
-    req.kinds = sim::parse_kinds(a.kinds);
-    req.config = a.config.empty() ? sim::GeneratorConfig{} : sim::load_generator_config(a.config);
+    req.kinds = generator::parse_kinds(a.kinds);
+    req.config = a.config.empty() ? generator::GeneratorConfig{} : generator::load_generator_config(a.config);
     if (!a.preset.empty()) {
       if (a.preset != "paper") throw std::invalid_argument("--preset '" + a.preset + "': the only preset is 'paper'");
       req.count = a.count > 0 ? a.count : 2000;  // the paper's dataset: 2000 scenarios, 3:1:1
@@ -65,7 +65,7 @@ int run_generate(const GenerateArgs& a) {
       if (a.count < 1) throw std::invalid_argument("--count N (N >= 1) is required without --preset");
       req.count = a.count;
     }
-    const auto entries = sim::generate_dataset(req, &std::cerr);
+    const auto entries = generator::generate_dataset(req, &std::cerr);
     std::map<std::string, int> per_kind, per_split;
     int rare = 0;
     for (const auto& e : entries) {
@@ -113,19 +113,19 @@ int run_run(const RunArgs& a) {
     return kBadInput;
   }
   sim::SimulationResult full;
-  const sim::RunRenderOptions defaults;
-  const sim::ScenarioResult r = sim::evaluate_one(a.file, method, a.planner, perception, nullptr, &full, {},
+  const viz::RunRenderOptions defaults;
+  const experiments::ScenarioResult r = experiments::evaluate_one(a.file, method, a.planner, perception, nullptr, &full, {},
                                                   a.render.empty() ? 0 : defaults.frame_every_steps, nullptr,
                                                   a.planning_problem);
   if (r.outcome == "error" || r.outcome == "skipped") {
     std::cerr << "uap run: " << r.error << "\n";
     return kBadInput;
   }
-  const nlohmann::json outcome = sim::outcome_json(a.file, r);
+  const nlohmann::json outcome = experiments::outcome_json(a.file, r);
   try {
     if (!a.solution.empty()) {
       const auto sc = scenario::read_scenario(a.file);
-      sim::Solution sol;
+      generator::Solution sol;
       sol.benchmark_id = sc.benchmark_id;
       sol.planning_problem_id = r.planning_problem;
       sol.dt_s = sc.dt;
@@ -133,19 +133,19 @@ int run_run(const RunArgs& a) {
       sol.first_step = full.driven.states.empty() ? 0 : static_cast<int>(std::lround(full.driven.states.front().t_s / sc.dt));
       sol.processor = "uap " + r.method + " (" + r.planner + " planner, " + r.perception + " perception)";
       sol.computation_time_s = 1e-3 * full.plan_ms_mean * full.planned_steps;
-      sim::write_solution(sol, a.solution);
+      generator::write_solution(sol, a.solution);
       if (!a.json) std::cout << "wrote the driven trajectory as a CommonRoad solution to " << a.solution << "\n";
     }
     if (!a.render.empty()) {
       fs::create_directories(a.render);
       std::ostringstream log;
-      for (const auto& s : full.steps) log << sim::step_json(s).dump() << "\n";
+      for (const auto& s : full.steps) log << experiments::step_json(s).dump() << "\n";
       log << nlohmann::json{{"outcome", outcome}}.dump() << "\n";
       sim::write_file_atomically(fs::path(a.render) / "steps.jsonl", log.str());
       const auto sc = scenario::read_scenario(a.file);
-      sim::RunRenderOptions ro;
+      viz::RunRenderOptions ro;
       ro.title = r.scenario + " · " + r.method + " · " + r.perception;
-      const auto files = sim::render_run(sc, full, a.render, ro);
+      const auto files = viz::render_run(sc, full, a.render, ro);
       if (!a.json) std::cout << "wrote " << a.render << "/steps.jsonl and " << files.size() << " pictures\n";
     }
   } catch (const std::exception& e) {
@@ -153,7 +153,7 @@ int run_run(const RunArgs& a) {
     return kBadInput;
   }
   if (a.json) {
-    for (const auto& s : full.steps) std::cout << sim::step_json(s).dump() << "\n";
+    for (const auto& s : full.steps) std::cout << experiments::step_json(s).dump() << "\n";
     std::cout << nlohmann::json{{"outcome", outcome}}.dump() << "\n";
   } else {
     std::cout << outcome_text(outcome);
@@ -174,7 +174,7 @@ struct CompareArgs {
 
 int run_compare(const CompareArgs& a) {
   try {
-    sim::CaseRequest q;
+    experiments::CaseRequest q;
     q.scenario = a.file;
     q.perception = a.perception;
     q.methods_file = a.methods_file;
@@ -186,13 +186,13 @@ int run_compare(const CompareArgs& a) {
       for (const std::string& p : planners) q.runs.push_back({planners.size() > 1 ? m + " / " + p : m, m, p});
     }
     q.out = a.out.empty() ? fs::path("out/compare") / fs::path(a.file).stem() : fs::path(a.out);
-    const sim::CaseReport rep = sim::run_case(q);
+    const experiments::CaseReport rep = experiments::run_case(q);
     if (a.json) {
       std::ifstream in(q.out / "case.json");
       std::cout << in.rdbuf();
     } else {
       const std::string title = fs::path(a.file).stem().string() + " · " + a.perception;
-      std::cout << sim::case_markdown(rep, title) << "\nwrote";
+      std::cout << experiments::case_markdown(rep, title) << "\nwrote";
       for (const auto& f : rep.files) std::cout << " " << f.string();
       std::cout << "\n";
     }
@@ -221,28 +221,28 @@ struct EvaluateArgs {
   bool quiet = false;
 };
 
-void print_summary(const std::vector<sim::Summary>& s, bool json) {
+void print_summary(const std::vector<experiments::Summary>& s, bool json) {
   if (json) {
-    std::cout << sim::summary_json(s).dump(2) << "\n";
+    std::cout << experiments::summary_json(s).dump(2) << "\n";
   } else {
-    sim::write_summary_markdown(std::cout, s);
+    experiments::write_summary_markdown(std::cout, s);
   }
 }
 
 int run_evaluate(const EvaluateArgs& a) {
-  sim::EvaluationRequest req;
+  experiments::EvaluationRequest req;
   try {
-    req.scenarios = sim::list_scenarios(a.scenarios);
+    req.scenarios = experiments::list_scenarios(a.scenarios);
     std::vector<std::string> dropped;
-    if (!a.keep_duplicates) req.scenarios = sim::drop_duplicate_benchmarks(req.scenarios, &dropped);
+    if (!a.keep_duplicates) req.scenarios = experiments::drop_duplicate_benchmarks(req.scenarios, &dropped);
     for (const auto& d : dropped) std::cerr << "uap evaluate: dropped " << d << "\n";
     if (!dropped.empty()) {
       std::cerr << "uap evaluate: " << dropped.size() << " files dropped as duplicate benchmark IDs (--keep-duplicates keeps them)\n";
     }
     if (!a.shard.empty()) {
       int i = 0, n = 0;
-      sim::parse_shard(a.shard, i, n);
-      req.scenarios = sim::shard(req.scenarios, i, n);
+      experiments::parse_shard(a.shard, i, n);
+      req.scenarios = experiments::shard(req.scenarios, i, n);
     }
     req.methods = split_list(a.methods);
     req.planner = a.planner;
@@ -253,8 +253,8 @@ int run_evaluate(const EvaluateArgs& a) {
     req.planning_problem = a.planning_problem;
     req.solutions_dir = a.solutions;
     if (!a.lattice.empty()) req.method_params["lattice"] = a.lattice;
-    const auto out = sim::evaluate(req, std::cerr);
-    const auto summaries = sim::write_result_dir(a.out, out.results, out.steps);
+    const auto out = experiments::evaluate(req, std::cerr);
+    const auto summaries = experiments::write_result_dir(a.out, out.results, out.steps);
     print_summary(summaries, a.json);
     if (!a.json) std::cout << "\nresults in " << a.out << "/ (results.csv, steps.csv, summary.json, summary.md)\n";
     int errors = 0;
@@ -275,9 +275,9 @@ int run_evaluate(const EvaluateArgs& a) {
 
 int run_merge(const std::vector<std::string>& dirs, const std::string& out, bool json) {
   try {
-    std::vector<sim::ScenarioResult> results;
-    std::vector<sim::StepTime> steps;
-    for (const auto& d : dirs) sim::read_result_dir(d, results, steps);
+    std::vector<experiments::ScenarioResult> results;
+    std::vector<experiments::StepTime> steps;
+    for (const auto& d : dirs) experiments::read_result_dir(d, results, steps);
     std::set<std::tuple<std::string, std::string, std::string, std::string>> seen;
     for (const auto& r : results) {
       if (!seen.insert({r.method, r.planner, r.perception, r.file + "#" + std::to_string(r.planning_problem)}).second) {
@@ -285,7 +285,7 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out, bool
                                  ") is in more than one shard");
       }
     }
-    const auto summaries = sim::write_result_dir(out, results, steps);
+    const auto summaries = experiments::write_result_dir(out, results, steps);
     print_summary(summaries, json);
     if (!json) std::cout << "\nmerged " << dirs.size() << " result folders into " << out << "/\n";
     return kOk;
@@ -307,15 +307,15 @@ struct ExperimentsArgs {
 
 int run_experiments(const ExperimentsArgs& a) {
   try {
-    const sim::ExperimentPlan plan = sim::load_experiment_plan(a.plan);
-    sim::ExperimentOptions o;
+    const experiments::ExperimentPlan plan = experiments::load_experiment_plan(a.plan);
+    experiments::ExperimentOptions o;
     o.out = a.out;
     o.quick = a.quick;
     o.jobs = std::max(1, a.jobs);
     o.progress = !a.quiet;
     o.tables_only = a.tables_only;
-    if (!a.shard.empty()) sim::parse_shard(a.shard, o.shard_index, o.shard_count);
-    const sim::ExperimentReport rep = sim::run_experiments(plan, o, std::cerr);
+    if (!a.shard.empty()) experiments::parse_shard(a.shard, o.shard_index, o.shard_count);
+    const experiments::ExperimentReport rep = experiments::run_experiments(plan, o, std::cerr);
     for (const auto& t : rep.tables) {
       if (t.extension() != ".md") continue;
       std::ifstream in(t);

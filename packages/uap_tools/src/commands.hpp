@@ -20,7 +20,7 @@ struct Command {
 };
 
 /// The human-readable outcome of one closed-loop run (`uap run`, `uap dds-run`), from the outcome JSON
-/// (`sim::outcome_json`): the outcome line, then "why: …" for a failure and "note: …" where the run has one.
+/// (`experiments::outcome_json`): the outcome line, then "why: …" for a failure and "note: …" where the run has one.
 std::string outcome_text(const nlohmann::json& outcome);
 
 /// `info`, `render` (scenario commands).

@@ -2,7 +2,7 @@
 // CSV, with a line for every row x suite x planner x perception of the plan (issue 9's CI check).
 #include "cli_run.hpp"
 
-#include "uap_sim/experiments.hpp"
+#include "uap_experiments/experiments.hpp"
 
 #include <gtest/gtest.h>
 
@@ -34,7 +34,7 @@ TEST(ExperimentsCli, QuickPaperPlanWritesEveryTableWithItsRowsAndColumns) {
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("cells: "), std::string::npos) << r.out;
 
-  const uap::sim::ExperimentPlan plan = uap::sim::load_experiment_plan(plan_file);
+  const uap::experiments::ExperimentPlan plan = uap::experiments::load_experiment_plan(plan_file);
   const bool real_present = fs::exists(UAP_SHARED_SCENARIOS);
   for (const std::string name : {"table2", "table3", "table4", "table5", "table6", "table7"}) {
     const auto t = std::find_if(plan.tables.begin(), plan.tables.end(), [&](const auto& x) { return x.name == name; });

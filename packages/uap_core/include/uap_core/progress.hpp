@@ -1,0 +1,38 @@
+// Progress of long work (generation, evaluation, training): a one-line bar with the elapsed time
+// and an ETA, redrawn in place on a terminal and written as one line per tenth elsewhere.
+#pragma once
+
+#include <chrono>
+#include <iosfwd>
+#include <string>
+
+namespace uap::core {
+
+/// A one-line progress bar: "[#####.....] 12/40  30%  elapsed 4s  ETA 9s".
+[[nodiscard]] std::string progress_line(int done, int total, double elapsed_s, int width = 30);
+
+/// Progress of long work on a stream: on a terminal one bar redrawn in place ("\r"); elsewhere (CI
+/// logs, pipes) one full line per tenth of the work, so logs stay readable.
+class ProgressBar {
+ public:
+  /// `out` may be null (silent). `interactive`: redraw in place; default: whether stderr is a terminal.
+  ProgressBar(std::ostream* out, int total, std::string label, bool interactive);
+  ProgressBar(std::ostream* out, int total, std::string label);
+  void update(int done);
+  /// Ends the bar's line (interactive) once.
+  void finish();
+  ~ProgressBar();
+  ProgressBar(const ProgressBar&) = delete;
+  ProgressBar& operator=(const ProgressBar&) = delete;
+
+ private:
+  std::ostream* out_;
+  int total_;
+  std::string label_;
+  bool interactive_;
+  int last_decile_ = -1;
+  bool finished_ = false;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+}  // namespace uap::core

@@ -1,0 +1,151 @@
+// The generator: recorded traffic never overlaps and stays on the road (500 scenarios); determinism;
+// the 3:1:1 split; rare behaviours flagged; the config file equals the defaults. (That the witness
+// reaches its goal in the closed loop is uap_sim's test_witness.)
+#include "uap_core/collision.hpp"
+#include "uap_scenario/io.hpp"
+#include "uap_scenario/routing.hpp"
+#include "uap_generator/generator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+
+namespace {
+
+using namespace uap;
+
+int count_from_env(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr ? std::atoi(v) : fallback;
+}
+
+TEST(Generator, RecordedTrafficHasNoOverlapAndStaysOnTheRoad) {
+  // 500 scenarios over the four kinds, checked with the product's own FCL / drivable-area checks.
+  const int n = count_from_env("UAP_SIM_TEST_TRAFFIC_SCENARIOS", 500);
+  const auto kinds = generator::parse_kinds("");
+  int overlaps = 0, off_road = 0;
+  long states = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto kind = kinds[static_cast<std::size_t>(i) % kinds.size()];
+    const auto g = generator::generate_scenario(kind, 200000 + static_cast<std::uint64_t>(i), "ZAM_UAPTest-1_1_T-1");
+    const auto& sc = g.scenario;
+    const core::DrivableArea area = scenario::drivable_area(sc);
+    int last = 0;
+    for (const auto& o : sc.obstacles) last = std::max(last, o.last_step());
+    for (int k = 0; k <= last; ++k) {
+      std::vector<core::OrientedBox> boxes;
+      std::vector<int> ids;
+      for (const auto& o : sc.obstacles) {
+        const auto st = o.state_at(k);
+        if (!st) continue;
+        core::State s;
+        s.x = st->position.x();
+        s.y = st->position.y();
+        s.yaw = st->orientation;
+        boxes.push_back(core::footprint(s, o.length(), o.width()));
+        ids.push_back(o.id);
+        ++states;
+        if (!area.contains(boxes.back())) {
+          ++off_road;
+          ADD_FAILURE() << sc.benchmark_id << " (" << sim::to_string(kind) << ", seed " << g.seed << "): obstacle "
+                        << o.id << " leaves the road at step " << k;
+        }
+      }
+      for (std::size_t a = 0; a < boxes.size(); ++a) {
+        for (std::size_t b = a + 1; b < boxes.size(); ++b) {
+          if ((boxes[a].center - boxes[b].center).norm() > 0.5 * (boxes[a].length + boxes[b].length) + 3.0) continue;
+          if (core::boxes_overlap(boxes[a], boxes[b])) {
+            ++overlaps;
+            ADD_FAILURE() << sc.benchmark_id << " (" << sim::to_string(kind) << ", seed " << g.seed << "): obstacles "
+                          << ids[a] << " and " << ids[b] << " overlap at step " << k;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(overlaps, 0);
+  EXPECT_EQ(off_road, 0);
+  EXPECT_GT(states, 100L * n);
+}
+
+TEST(Generator, DeterministicBySeed) {
+  for (const auto kind : generator::parse_kinds("")) {
+    const auto a = generator::generate_scenario(kind, 77, "ZAM_UAPTest-1_1_T-1");
+    const auto b = generator::generate_scenario(kind, 77, "ZAM_UAPTest-1_1_T-1");
+    const auto c = generator::generate_scenario(kind, 78, "ZAM_UAPTest-1_1_T-1");
+    EXPECT_EQ(scenario::write_scenario_string(a.scenario), scenario::write_scenario_string(b.scenario));
+    EXPECT_EQ(generator::write_solution_string(a.solution), generator::write_solution_string(b.solution));
+    EXPECT_NE(scenario::write_scenario_string(a.scenario), scenario::write_scenario_string(c.scenario));
+  }
+}
+
+TEST(Generator, KindsHaveTheirRoadsAndARoute) {
+  for (int i = 0; i < 8; ++i) {
+    const auto hw = generator::generate_scenario(generator::ScenarioKind::highway, 300 + i, "ZAM_UAPTest-1_1_T-1");
+    const int lanes = static_cast<int>(hw.scenario.lanelets.size()) / 2;  // two segments per lane
+    EXPECT_GE(lanes, 2);
+    EXPECT_LE(lanes, 4);
+    for (const auto kind : generator::parse_kinds("")) {
+      const auto g = generator::generate_scenario(kind, 400 + i, "ZAM_UAPTest-1_1_T-1");
+      EXPECT_FALSE(g.scenario.obstacles.empty()) << sim::to_string(kind);
+      ASSERT_EQ(g.scenario.planning_problems.size(), 1u);
+      const auto& goal = g.scenario.planning_problems.front().goals.front();
+      EXPECT_TRUE(goal.position.has_value());
+      EXPECT_LT(goal.time_step.lo, goal.time_step.hi);
+      EXPECT_TRUE(scenario::find_route(g.scenario, g.scenario.planning_problems.front()).has_value())
+          << sim::to_string(kind) << " " << i;
+    }
+  }
+}
+
+TEST(Generator, RareBehavioursAreFlaggedWithTheirObstacle) {
+  int flagged = 0;
+  std::map<std::string, int> kinds_seen;
+  for (int i = 0; i < 120; ++i) {
+    const auto kind = static_cast<generator::ScenarioKind>(i % 4);
+    const auto g = generator::generate_scenario(kind, 500 + i, "ZAM_UAPTest-1_1_T-1");
+    for (const auto& r : g.rare) {
+      ++flagged;
+      ++kinds_seen[r.behaviour];
+      const bool present = std::any_of(g.scenario.obstacles.begin(), g.scenario.obstacles.end(),
+                                       [&](const auto& o) { return o.id == r.obstacle_id; });
+      EXPECT_TRUE(present) << r.behaviour << " of obstacle " << r.obstacle_id;
+    }
+  }
+  EXPECT_GT(flagged, 10);
+  EXPECT_GT(kinds_seen["hard_brake"], 0);
+  EXPECT_GT(kinds_seen["stop_and_go"], 0);
+}
+
+TEST(Generator, SplitIsThreeToOneToOne) {
+  const auto s = generator::dataset_splits(2000, 9);
+  std::map<std::string, int> n;
+  for (const auto& x : s) ++n[x];
+  EXPECT_EQ(n["train"], 1200);
+  EXPECT_EQ(n["validation"], 400);
+  EXPECT_EQ(n["test"], 400);
+  EXPECT_EQ(generator::dataset_splits(2000, 9), s);
+  EXPECT_NE(generator::dataset_splits(2000, 10), s);
+}
+
+TEST(Generator, ConfigFileEqualsTheDefaults) {
+  const auto c = generator::load_generator_config(std::filesystem::path(UAP_GENERATOR_SOURCE_DIR) / "config" / "generator.yaml");
+  const generator::GeneratorConfig d;
+  EXPECT_EQ(c.goal_step_min, d.goal_step_min);
+  EXPECT_EQ(c.goal_step_max, d.goal_step_max);
+  EXPECT_EQ(c.max_attempts, d.max_attempts);
+  EXPECT_DOUBLE_EQ(c.rare_behaviour_rate, d.rare_behaviour_rate);
+  EXPECT_DOUBLE_EQ(c.accel_noise_sigma_mps2, d.accel_noise_sigma_mps2);
+  EXPECT_DOUBLE_EQ(c.highway_length_m, d.highway_length_m);
+  EXPECT_DOUBLE_EQ(c.idm_comfort_decel_mps2, d.idm_comfort_decel_mps2);
+  EXPECT_DOUBLE_EQ(c.turn_left_probability, d.turn_left_probability);
+}
+
+TEST(Generator, BadKindIsAnError) {
+  EXPECT_THROW((void)generator::parse_kinds("highway,roundabout"), std::invalid_argument);
+  EXPECT_EQ(generator::parse_kinds("merge, tjunction").size(), 2u);
+}
+
+}  // namespace
