@@ -94,6 +94,36 @@ bool boxes_overlap(const OrientedBox& a, const OrientedBox& b) {
   return fcl::collide(&qa.object, &qb.object, request, result) > 0;
 }
 
+namespace {
+
+/// Does an edge normal of p separate p and q by more than the tolerance?
+bool separated_by_edges_of(std::span<const Vec2> p, std::span<const Vec2> q, double tolerance) {
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 e = p[(i + 1) % n] - p[i];
+    if (e.squaredNorm() < 1e-12) continue;
+    const Vec2 normal(-e.y(), e.x());
+    double pmin = 1e300, pmax = -1e300, qmin = 1e300, qmax = -1e300;
+    for (const auto& v : p) {
+      pmin = std::min(pmin, normal.dot(v));
+      pmax = std::max(pmax, normal.dot(v));
+    }
+    for (const auto& v : q) {
+      qmin = std::min(qmin, normal.dot(v));
+      qmax = std::max(qmax, normal.dot(v));
+    }
+    const double tol = tolerance * normal.norm();
+    if (pmax < qmin - tol || qmax < pmin - tol) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool convex_polygons_overlap(std::span<const Vec2> a, std::span<const Vec2> b, double tolerance) {
+  return !separated_by_edges_of(a, b, tolerance) && !separated_by_edges_of(b, a, tolerance);
+}
+
 struct ObstacleBroadphase::Impl {
   std::vector<int> ids;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;

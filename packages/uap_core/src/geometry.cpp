@@ -145,4 +145,27 @@ VehicleParameters commonroad_vehicle(int type_id) {
   }
 }
 
+std::vector<Vec2> resample_polyline(const std::vector<Vec2>& pts, std::size_t n) {
+  if (pts.size() < 2 || n < 2) {
+    throw std::invalid_argument("resample_polyline: needs >= 2 points and n >= 2, got " + std::to_string(pts.size()) +
+                                " points, n = " + std::to_string(n));
+  }
+  std::vector<double> s(pts.size(), 0.0);
+  for (std::size_t i = 1; i < pts.size(); ++i) s[i] = s[i - 1] + (pts[i] - pts[i - 1]).norm();
+  const double total = s.back();
+  std::vector<Vec2> out;
+  out.reserve(n);
+  std::size_t seg = 1;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double target = total * static_cast<double>(k) / static_cast<double>(n - 1);
+    while (seg + 1 < pts.size() && s[seg] < target) ++seg;
+    const double len = s[seg] - s[seg - 1];
+    const double u = len > 0.0 ? std::clamp((target - s[seg - 1]) / len, 0.0, 1.0) : 0.0;
+    out.push_back(pts[seg - 1] + u * (pts[seg] - pts[seg - 1]));
+  }
+  out.front() = pts.front();
+  out.back() = pts.back();
+  return out;
+}
+
 }  // namespace uap::core

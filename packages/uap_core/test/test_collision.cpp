@@ -86,6 +86,54 @@ TEST(BoxesOverlap, AgreesWithCgalOnRandomPairs) {
   EXPECT_LT(overlapping, compared - 2000);
 }
 
+TEST(Collision, SeparatingAxisAgreesWithFclAndCgal) {
+  // The inline separating-axis test (hot paths) against FCL's narrowphase and CGAL's exact
+  // intersection on random pairs away from touching.
+  constexpr double kMargin = 1e-6;
+  std::mt19937 rng(11);
+  int compared = 0;
+  int overlapping = 0;
+  for (int i = 0; i < 10000; ++i) {
+    const OrientedBox a = random_box(rng, 6.0);
+    const OrientedBox b = random_box(rng, 6.0);
+    const bool shrunk = CGAL::do_intersect(cgal_box(a, -kMargin), cgal_box(b, -kMargin));
+    const bool grown = CGAL::do_intersect(cgal_box(a, kMargin), cgal_box(b, kMargin));
+    if (shrunk != grown) continue;
+    ++compared;
+    overlapping += shrunk ? 1 : 0;
+    const bool sat = boxes_overlap(BoxFrame::of(a), BoxFrame::of(b));
+    ASSERT_EQ(sat, shrunk) << "pair " << i;
+    ASSERT_EQ(sat, boxes_overlap(a, b)) << "pair " << i;
+  }
+  EXPECT_GT(compared, 9900);
+  EXPECT_GT(overlapping, 2000);
+}
+
+TEST(Collision, SeparatingAxisMarginGrowsBothBoxes) {
+  const OrientedBox a{Vec2(0, 0), 0.0, 4.0, 2.0};
+  const OrientedBox b{Vec2(4.1, 0), 0.0, 4.0, 2.0};  // 0.1 m gap
+  EXPECT_FALSE(boxes_overlap(BoxFrame::of(a), BoxFrame::of(b)));
+  EXPECT_FALSE(boxes_overlap(BoxFrame::of(a, 0.04), BoxFrame::of(b, 0.04)));  // 0.02 m left
+  EXPECT_TRUE(boxes_overlap(BoxFrame::of(a, 0.06), BoxFrame::of(b, 0.06)));
+  // rotated by 90 degrees: the long side now points along y
+  const OrientedBox c{Vec2(3.1, 0), std::numbers::pi / 2, 4.0, 2.0};  // half width 1 along x: gap 0.1
+  EXPECT_FALSE(boxes_overlap(BoxFrame::of(a), BoxFrame::of(c)));
+  EXPECT_TRUE(boxes_overlap(BoxFrame::of(a, 0.06), BoxFrame::of(c, 0.06)));
+}
+
+TEST(Collision, ConvexPolygonsOverlapWithinTheTolerance) {
+  const std::vector<Vec2> sq{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  const std::vector<Vec2> right{{1.0, 0}, {2, 0}, {2, 1}, {1.0, 1}};      // touching along x = 1
+  const std::vector<Vec2> gap{{1.01, 0}, {2, 0}, {2, 1}, {1.01, 1}};      // 1 cm away
+  const std::vector<Vec2> diamond{{0.9, 1.6}, {1.6, 0.9}, {2.3, 1.6}, {1.6, 2.3}};  // beyond the corner
+  EXPECT_TRUE(convex_polygons_overlap(sq, right, 1e-6));
+  EXPECT_FALSE(convex_polygons_overlap(sq, gap, 1e-6));
+  EXPECT_TRUE(convex_polygons_overlap(sq, gap, 0.02));
+  EXPECT_FALSE(convex_polygons_overlap(sq, diamond, 1e-6));  // separated by the diamond's edge normal only
+  const std::vector<Vec2> cw{{0, 1}, {1, 1}, {1, 0}, {0, 0}};  // either orientation
+  EXPECT_TRUE(convex_polygons_overlap(cw, right, 1e-6));
+}
+
 TEST(ObstacleBroadphase, MatchesBruteForce) {
   std::mt19937 rng(11);
   ObstacleBroadphase bp;

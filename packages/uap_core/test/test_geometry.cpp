@@ -132,3 +132,24 @@ TEST(Vehicle, LimitsFollowTheSwitchingSpeedRule) {
   // Decreasing above the switching speed.
   EXPECT_LT(bmw.max_acceleration(30.0), bmw.max_acceleration(20.0));
 }
+
+namespace {
+
+TEST(ResamplePolyline, EqualArcLengthFractionsWithExactEnds) {
+  using uap::core::Vec2;
+  // An L: 3 m along x, then 1 m up (4 m); 5 points are 1 m apart along it.
+  const std::vector<Vec2> l{{0, 0}, {3, 0}, {3, 1}};
+  const auto r = uap::core::resample_polyline(l, 5);
+  ASSERT_EQ(r.size(), 5u);
+  EXPECT_EQ(r.front(), l.front());
+  EXPECT_EQ(r.back(), l.back());
+  EXPECT_NEAR((r[1] - Vec2(1, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((r[3] - Vec2(3, 0)).norm(), 0.0, 1e-12);
+  // zero length: copies of the point
+  const auto z = uap::core::resample_polyline({{2, 2}, {2, 2}}, 3);
+  for (const auto& p : z) EXPECT_EQ(p, Vec2(2, 2));
+  EXPECT_THROW((void)uap::core::resample_polyline({{0, 0}}, 3), std::invalid_argument);
+  EXPECT_THROW((void)uap::core::resample_polyline(l, 1), std::invalid_argument);
+}
+
+}  // namespace

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -430,6 +431,54 @@ void read_result_dir(const std::filesystem::path& dir, std::vector<ScenarioResul
     auto s = read_steps_csv(sp);
     steps.insert(steps.end(), s.begin(), s.end());
   }
+}
+
+bool has_outcome(const ScenarioResult& r) { return r.outcome != "error" && r.outcome != "skipped"; }
+bool counts_as_success(const std::string& outcome) { return outcome == "success"; }
+bool counts_as_crash(const std::string& outcome) { return outcome == "collision" || outcome == "off_road"; }
+
+CellFigures cell_figures(const std::vector<ScenarioResult>& all, int samples, std::uint64_t seed) {
+  std::vector<const ScenarioResult*> rs;
+  for (const auto& r : all) {
+    if (has_outcome(r)) rs.push_back(&r);
+  }
+  CellFigures f;
+  f.n = static_cast<int>(rs.size());
+  if (rs.empty()) return f;
+  const auto stats = [&](const std::vector<std::size_t>* pick, double& sr, double& cr, double& as) {
+    const std::size_t n = rs.size();
+    double s = 0.0, c = 0.0, v = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const ScenarioResult& r = *rs[pick != nullptr ? (*pick)[i] : i];
+      s += counts_as_success(r.outcome) ? 1.0 : 0.0;
+      c += counts_as_crash(r.outcome) ? 1.0 : 0.0;
+      v += r.mean_speed_mps;
+    }
+    sr = s / static_cast<double>(n), cr = c / static_cast<double>(n), as = v / static_cast<double>(n);
+  };
+  stats(nullptr, f.sr, f.cr, f.as_mps);
+  double plan_sum = 0.0;
+  int plan_n = 0;
+  for (const auto* r : rs) plan_sum += r->plan_ms_mean * r->steps, plan_n += r->steps;
+  f.plan_ms_mean = plan_n > 0 ? plan_sum / plan_n : 0.0;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> u(0, rs.size() - 1);
+  std::vector<double> srs, crs, ass;
+  std::vector<std::size_t> pick(rs.size());
+  for (int b = 0; b < samples; ++b) {
+    for (auto& i : pick) i = u(rng);
+    double sr = 0, cr = 0, as = 0;
+    stats(&pick, sr, cr, as);
+    srs.push_back(sr), crs.push_back(cr), ass.push_back(as);
+  }
+  const auto pct = [](std::vector<double>& v, double q) {
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+  };
+  f.sr_lo = pct(srs, 0.025), f.sr_hi = pct(srs, 0.975);
+  f.cr_lo = pct(crs, 0.025), f.cr_hi = pct(crs, 0.975);
+  f.as_lo = pct(ass, 0.025), f.as_hi = pct(ass, 0.975);
+  return f;
 }
 
 }  // namespace uap::experiments

@@ -152,7 +152,4 @@ class RoadIndex {
   [[nodiscard]] std::int64_t key(int i, int j) const { return (static_cast<std::int64_t>(i) << 32) ^ static_cast<std::uint32_t>(j); }
 };
 
-/// Separating-axis overlap of two boxes, each grown by `margin` [m] on every side.
-bool boxes_overlap_sat(const core::OrientedBox& a, const core::OrientedBox& b, double margin);
-
 }  // namespace uap::generator::gen

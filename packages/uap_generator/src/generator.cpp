@@ -7,6 +7,7 @@
 #include "uap_core/occupancy.hpp"
 #include "uap_scenario/io.hpp"
 #include "uap_core/atomic_file.hpp"
+#include "uap_core/collision.hpp"
 #include "uap_core/progress.hpp"
 
 #include <nlohmann/json.hpp>
@@ -140,6 +141,14 @@ using core::Vec2;
 using gen::Rng;
 using gen::Track;
 
+/// Do two footprints, each grown by `margin` [m] on every side, overlap? Bounding circles first.
+bool grown_boxes_overlap(const core::OrientedBox& a, const core::OrientedBox& b, double margin) {
+  const Vec2 d = b.center - a.center;
+  const double ra = 0.5 * std::hypot(a.length, a.width) + margin, rb = 0.5 * std::hypot(b.length, b.width) + margin;
+  if (d.squaredNorm() > (ra + rb) * (ra + rb)) return false;
+  return core::boxes_overlap(core::BoxFrame::of(a, margin), core::BoxFrame::of(b, margin));
+}
+
 /// Why an attempt was rejected, or empty when it passed.
 std::string validate(const gen::Road& road, const gen::Traffic& tr, int steps) {
   // The product's own drivable-area check, so generated traffic passes exactly what the loop checks.
@@ -169,7 +178,7 @@ std::string validate(const gen::Road& road, const gen::Traffic& tr, int steps) {
     }
     for (std::size_t a = 0; a < boxes.size(); ++a) {
       for (std::size_t b = a + 1; b < boxes.size(); ++b) {
-        if (gen::boxes_overlap_sat(boxes[a], boxes[b], 0.05)) {
+        if (grown_boxes_overlap(boxes[a], boxes[b], 0.05)) {
           return "vehicles " + std::to_string(ids[a]) + " and " + std::to_string(ids[b]) + " overlap at step " + std::to_string(k);
         }
       }

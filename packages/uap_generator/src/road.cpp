@@ -2,6 +2,8 @@
 // the description the traffic model drives on; the RNG, polylines and validation geometry.
 #include "gen_internal.hpp"
 
+#include "uap_core/collision.hpp"
+
 #include <algorithm>
 #include <limits>
 #include <numbers>
@@ -276,48 +278,6 @@ struct Frame {
   [[nodiscard]] Vec2 operator()(const Vec2& p) const { return {c * p.x() - s * p.y() + t.x(), s * p.x() + c * p.y() + t.y()}; }
 };
 
-std::vector<Vec2> resample_curve(const std::vector<Vec2>& dense, double step, std::vector<double>* at) {
-  std::vector<double> s(dense.size(), 0.0);
-  for (std::size_t i = 1; i < dense.size(); ++i) s[i] = s[i - 1] + (dense[i] - dense[i - 1]).norm();
-  std::vector<Vec2> out;
-  const int n = std::max(2, static_cast<int>(std::ceil(s.back() / step)));
-  std::size_t j = 1;
-  for (int k = 0; k <= n; ++k) {
-    const double q = s.back() * k / n;
-    while (j + 1 < dense.size() && s[j] < q) ++j;
-    const double len = s[j] - s[j - 1];
-    const double u = len > 0 ? std::clamp((q - s[j - 1]) / len, 0.0, 1.0) : 0.0;
-    out.push_back(dense[j - 1] + u * (dense[j] - dense[j - 1]));
-    if (at != nullptr) at->push_back(static_cast<double>(j - 1) + u);
-  }
-  out.front() = dense.front();
-  out.back() = dense.back();
-  return out;
-}
-
-bool quads_overlap(const std::array<Vec2, 4>& a, const std::array<Vec2, 4>& b) {
-  auto separated = [](const std::array<Vec2, 4>& p, const std::array<Vec2, 4>& q) {
-    for (int i = 0; i < 4; ++i) {
-      const Vec2 e = p[static_cast<std::size_t>((i + 1) % 4)] - p[static_cast<std::size_t>(i)];
-      if (e.squaredNorm() < 1e-12) continue;
-      const Vec2 n(-e.y(), e.x());
-      double pmin = 1e300, pmax = -1e300, qmin = 1e300, qmax = -1e300;
-      for (const auto& v : p) {
-        pmin = std::min(pmin, n.dot(v));
-        pmax = std::max(pmax, n.dot(v));
-      }
-      for (const auto& v : q) {
-        qmin = std::min(qmin, n.dot(v));
-        qmax = std::max(qmax, n.dot(v));
-      }
-      const double tol = 1e-6 * n.norm();
-      if (pmax < qmin - tol || qmax < pmin - tol) return true;
-    }
-    return false;
-  };
-  return !separated(a, b) && !separated(b, a);
-}
-
 std::vector<std::array<Vec2, 4>> lanelet_quads(const scenario::Lanelet& l) {
   std::vector<std::array<Vec2, 4>> q;
   const std::size_t n = std::min(l.left_bound.size(), l.right_bound.size());
@@ -414,7 +374,11 @@ Road build_junction(const GeneratorConfig& c, Rng& rng, bool four_way) {
         const double t = i / 400.0, m = 1 - t;
         dense.push_back(m * m * m * A + 3 * m * m * t * P1 + 3 * m * t * t * P2 + t * t * t * B);
       }
-      const std::vector<Vec2> centre = resample_curve(dense, 1.0, nullptr);
+      double dense_length = 0.0;
+      for (std::size_t i = 1; i < dense.size(); ++i) dense_length += (dense[i] - dense[i - 1]).norm();
+      // about 1 m apart, at least 2 segments
+      const int segments = std::max(2, static_cast<int>(std::ceil(dense_length / 1.0)));
+      const std::vector<Vec2> centre = core::resample_polyline(dense, static_cast<std::size_t>(segments) + 1);
       scenario::Lanelet l;
       l.id = next_id++;
       for (std::size_t i = 0; i < centre.size(); ++i) {
@@ -482,7 +446,7 @@ Road build_junction(const GeneratorConfig& c, Rng& rng, bool four_way) {
       if (id2 == id) continue;
       bool hit = conn_arms[id].first == conn_arms[id2].first || conn_arms[id].second == conn_arms[id2].second;
       for (std::size_t i = 0; i < q.size() && !hit; ++i) {
-        for (std::size_t j = 0; j < q2.size() && !hit; ++j) hit = quads_overlap(q[i], q2[j]);
+        for (std::size_t j = 0; j < q2.size() && !hit; ++j) hit = core::convex_polygons_overlap(q[i], q2[j], 1e-6);
       }
       if (hit) J.conflicts[id].push_back(id2);
     }
@@ -536,22 +500,6 @@ bool RoadIndex::contains(const core::OrientedBox& b) const {
       const Vec2 p = b.center + (fx * b.length) * h + (fy * b.width) * n;
       if (!contains(p)) return false;
     }
-  }
-  return true;
-}
-
-bool boxes_overlap_sat(const core::OrientedBox& a, const core::OrientedBox& b, double margin) {
-  const Vec2 d = b.center - a.center;
-  const double ra = 0.5 * std::hypot(a.length, a.width) + margin, rb = 0.5 * std::hypot(b.length, b.width) + margin;
-  if (d.squaredNorm() > (ra + rb) * (ra + rb)) return false;
-  const Vec2 ha = a.heading(), hb = b.heading();
-  const Vec2 axes[4] = {ha, Vec2(-ha.y(), ha.x()), hb, Vec2(-hb.y(), hb.x())};
-  const double al = 0.5 * a.length + margin, aw = 0.5 * a.width + margin;
-  const double bl = 0.5 * b.length + margin, bw = 0.5 * b.width + margin;
-  for (const Vec2& ax : axes) {
-    const double pa = al * std::abs(ha.dot(ax)) + aw * std::abs(Vec2(-ha.y(), ha.x()).dot(ax));
-    const double pb = bl * std::abs(hb.dot(ax)) + bw * std::abs(Vec2(-hb.y(), hb.x()).dot(ax));
-    if (std::abs(d.dot(ax)) > pa + pb) return false;
   }
   return true;
 }

@@ -8,38 +8,6 @@
 #include <string>
 
 namespace uap::scenario {
-namespace {
-
-std::vector<double> cumulative_length(const std::vector<Vec2>& pts) {
-  std::vector<double> s(pts.size(), 0.0);
-  for (std::size_t i = 1; i < pts.size(); ++i) s[i] = s[i - 1] + (pts[i] - pts[i - 1]).norm();
-  return s;
-}
-
-// `n` points at equal fractions of the polyline's arc length (first and last kept exactly).
-std::vector<Vec2> resample_fraction(const std::vector<Vec2>& pts, std::size_t n) {
-  std::vector<Vec2> out;
-  out.reserve(n);
-  const std::vector<double> s = cumulative_length(pts);
-  const double total = s.back();
-  if (total <= 0.0) {
-    out.assign(n, pts.front());
-    return out;
-  }
-  std::size_t seg = 1;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double target = total * static_cast<double>(k) / static_cast<double>(n - 1);
-    while (seg + 1 < pts.size() && s[seg] < target) ++seg;
-    const double len = s[seg] - s[seg - 1];
-    const double u = len > 0.0 ? std::clamp((target - s[seg - 1]) / len, 0.0, 1.0) : 0.0;
-    out.push_back(pts[seg - 1] + u * (pts[seg] - pts[seg - 1]));
-  }
-  out.front() = pts.front();
-  out.back() = pts.back();
-  return out;
-}
-
-}  // namespace
 
 std::vector<Vec2> Lanelet::center_line() const {
   if (left_bound.empty() || right_bound.empty()) return {};
@@ -52,9 +20,9 @@ std::vector<Vec2> Lanelet::center_line() const {
   }
   const std::size_t n = std::max<std::size_t>({left_bound.size(), right_bound.size(), 2});
   const std::vector<Vec2> l = left_bound.size() < 2 ? std::vector<Vec2>(n, left_bound.front())
-                                                    : resample_fraction(left_bound, n);
+                                                    : core::resample_polyline(left_bound, n);
   const std::vector<Vec2> r = right_bound.size() < 2 ? std::vector<Vec2>(n, right_bound.front())
-                                                     : resample_fraction(right_bound, n);
+                                                     : core::resample_polyline(right_bound, n);
   std::vector<Vec2> c(n);
   for (std::size_t i = 0; i < n; ++i) c[i] = 0.5 * (l[i] + r[i]);
   return c;

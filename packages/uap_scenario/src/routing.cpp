@@ -22,22 +22,6 @@ double polyline_length(const std::vector<Vec2>& pts) {
   return s;
 }
 
-std::vector<Vec2> resample(const std::vector<Vec2>& pts, std::size_t n) {
-  std::vector<double> s(pts.size(), 0.0);
-  for (std::size_t i = 1; i < pts.size(); ++i) s[i] = s[i - 1] + (pts[i] - pts[i - 1]).norm();
-  std::vector<Vec2> out;
-  out.reserve(n);
-  std::size_t seg = 1;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double t = s.back() * static_cast<double>(k) / static_cast<double>(n - 1);
-    while (seg + 1 < pts.size() && s[seg] < t) ++seg;
-    const double len = s[seg] - s[seg - 1];
-    const double u = len > 0.0 ? std::clamp((t - s[seg - 1]) / len, 0.0, 1.0) : 0.0;
-    out.push_back(pts[seg - 1] + u * (pts[seg] - pts[seg - 1]));
-  }
-  return out;
-}
-
 double heading_at(const std::vector<Vec2>& line, const Vec2& p) {
   std::size_t best = 1;
   double best_d = std::numeric_limits<double>::infinity();
@@ -199,8 +183,8 @@ std::vector<int> longest_chain(const Graph& g, const std::vector<int>& starts, c
 
 std::vector<Vec2> blend(const std::vector<Vec2>& from, const std::vector<Vec2>& to) {
   const std::size_t n = std::max<std::size_t>({from.size(), to.size(), 20});
-  const std::vector<Vec2> a = resample(from, n);
-  const std::vector<Vec2> b = resample(to, n);
+  const std::vector<Vec2> a = core::resample_polyline(from, n);
+  const std::vector<Vec2> b = core::resample_polyline(to, n);
   std::vector<Vec2> out(n);
   for (std::size_t k = 0; k < n; ++k) {
     const double u = static_cast<double>(k) / static_cast<double>(n - 1);

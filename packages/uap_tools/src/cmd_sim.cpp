@@ -371,7 +371,7 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   gen->add_option("--kinds", g->kinds, "comma list of highway,merge,intersection,tjunction (default: all, round robin)");
   gen->add_option("--preset", g->preset, "'paper': the paper-sized dataset, 2000 scenarios split 3:1:1");
   gen->add_option("--jobs", g->jobs, "worker processes (default 1)");
-  gen->add_option("--config", g->config, "generator parameters (YAML, see packages/uap_sim/config/generator.yaml)");
+  gen->add_option("--config", g->config, "generator parameters (YAML, see packages/uap_generator/config/generator.yaml)");
   out.push_back({gen, [g] { return run_generate(*g); }});
 
   auto r = std::make_shared<RunArgs>();

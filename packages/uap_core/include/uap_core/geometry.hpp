@@ -65,6 +65,11 @@ struct OrientedBox {
 /// Distance from p to the segment [a, b] [m].
 [[nodiscard]] double segment_distance(const Vec2& a, const Vec2& b, const Vec2& p);
 
+/// `n` (>= 2) points at equal fractions of the polyline's arc length (point k at k / (n - 1) of it),
+/// the first and last kept exactly; a polyline of zero length gives n copies of its first point.
+/// Throws std::invalid_argument for fewer than 2 points or n < 2.
+[[nodiscard]] std::vector<Vec2> resample_polyline(const std::vector<Vec2>& pts, std::size_t n);
+
 /// Points within this distance of a ring's edge count as on it [m].
 inline constexpr double kOnEdge_m = 1e-9;
 

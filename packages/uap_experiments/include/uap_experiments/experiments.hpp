@@ -129,20 +129,6 @@ inline constexpr std::size_t kMaxExperimentGroup = 8;
 [[nodiscard]] std::vector<std::vector<std::size_t>> experiment_groups(const ExperimentPlan& plan,
                                                                       const std::vector<ExperimentCell>& cells);
 
-/// A cell's figures: SR, CR and AS with 95 % bootstrap intervals over scenarios, and the mean
-/// planning cycle.
-struct CellFigures {
-  int n = 0;
-  double sr = 0.0, sr_lo = 0.0, sr_hi = 0.0;
-  double cr = 0.0, cr_lo = 0.0, cr_hi = 0.0;
-  double as_mps = 0.0, as_lo = 0.0, as_hi = 0.0;
-  double plan_ms_mean = 0.0;
-};
-
-/// Percentile bootstrap (resampling scenarios with replacement, fixed seed) of a cell's results.
-[[nodiscard]] CellFigures cell_figures(const std::vector<ScenarioResult>& results, int samples,
-                                       std::uint64_t seed);
-
 struct ExperimentReport {
   int cells_total = 0;
   int cells_run = 0;       ///< evaluated now

@@ -4,6 +4,7 @@
 
 #include "uap_core/atomic_file.hpp"
 
+#include <cstdint>
 #include <filesystem>
 #include <iosfwd>
 #include <map>
@@ -91,8 +92,35 @@ void add_counts(const std::string& encoded, std::map<std::string, int>& counts);
 [[nodiscard]] std::vector<Summary> summarize(const std::vector<ScenarioResult>& results,
                                              const std::vector<StepTime>& steps);
 
+// The rates and their intervals, in one place. SR = success / n, CR = (collision + off_road) / n,
+// AS = mean over runs of the mean speed, over the runs with an outcome (errors and skipped runs
+// excluded). Two intervals are printed: `summary.md` / `summary.json` (uap evaluate, merge-results)
+// give the Wilson 95 % score interval of SR and CR; the experiment tables (Tables 2-7, uap
+// experiments) give percentile-bootstrap 95 % intervals of SR, CR and AS over scenarios.
+
+/// Does the run count towards the rates (not an error, not skipped)?
+[[nodiscard]] bool has_outcome(const ScenarioResult& r);
+/// Outcomes that count as SR's successes / as CR's crashes (collision, off_road).
+[[nodiscard]] bool counts_as_success(const std::string& outcome);
+[[nodiscard]] bool counts_as_crash(const std::string& outcome);
+
 /// Wilson score interval for k successes of n at 95 %.
 void wilson_interval(int k, int n, double& lo, double& hi);
+
+/// A cell's figures: SR, CR and AS with 95 % bootstrap intervals over scenarios, and the mean
+/// planning cycle.
+struct CellFigures {
+  int n = 0;
+  double sr = 0.0, sr_lo = 0.0, sr_hi = 0.0;
+  double cr = 0.0, cr_lo = 0.0, cr_hi = 0.0;
+  double as_mps = 0.0, as_lo = 0.0, as_hi = 0.0;
+  double plan_ms_mean = 0.0;
+};
+
+/// Percentile bootstrap (resampling scenarios with replacement, fixed seed) of a cell's results.
+[[nodiscard]] CellFigures cell_figures(const std::vector<ScenarioResult>& results, int samples,
+                                       std::uint64_t seed);
+
 
 /// Rows sorted by (method, planner, perception, file): the canonical order of every output.
 void sort_results(std::vector<ScenarioResult>& results);
