@@ -11,7 +11,8 @@ find_package(nlohmann_json REQUIRED)
 # nlohmann-json is public (risk_case.hpp takes and returns json); yaml-cpp stays private.
 uap_add_library(uap_risk
   SOURCES src/bivariate_normal.cpp src/plackett_kernel.cpp src/collision_probability.cpp src/harm.cpp
-          src/calibration.cpp src/parameters.cpp src/risk_models.cpp src/risk_case.cpp
+          src/calibration.cpp src/parameters.cpp src/risk_models_names.cpp src/risk_models_reductions.cpp
+          src/risk_models_preparation.cpp src/risk_models_cr.cpp src/risk_models_checks.cpp src/risk_case.cpp
   PUBLIC uap_core::uap_core nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp)
 uap_install_package(TARGETS uap_risk DEPENDENCIES uap_core nlohmann_json yaml-cpp SHARE config examples)

@@ -1,7 +1,8 @@
 // Tests of risk_models.hpp: the identities between the models (K = 1 and M = 1 collapse every
 // aggregate onto SAU; maxR >= wR >= min; mlR; comprehensive = g_epi of g_ale), the cut-off, the
-// PredictionSet cache of the RiskModel interface, Algorithm 2's checks, bad input, and that the
-// per-candidate hot path does not allocate.
+// PredictionSet cache of the RiskModel interface, that C_r's fast path (total()) equals its full
+// path (detail()), Algorithm 2's checks, bad input, and that the per-candidate hot path does not
+// allocate.
 #include "uap_risk/risk_models.hpp"
 
 #include <gtest/gtest.h>

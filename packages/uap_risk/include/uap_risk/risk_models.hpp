@@ -177,7 +177,7 @@ class UncertaintyRiskModel final : public core::RiskModel {
                                                                const core::VehicleParameters& ego,
                                                                const core::PredictionSet& predictions) const override;
 
-  struct Prepared;  // defined in the .cpp
+  struct Prepared;  // defined in src/risk_models_internal.hpp
 
  private:
   // caller holds mutex_; re-prepares when the predictions or the ego differ from the prepared ones

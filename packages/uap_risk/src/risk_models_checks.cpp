@@ -1,0 +1,109 @@
+// Algorithm 2's preliminary checks of the risk models: the mean trajectories of the check's
+// components against the ego footprint (separating axes); a member fails when its weighted mode
+// collision rate exceeds CC_th1, an obstacle when the share of failed members exceeds CC_th2.
+#include "uap_risk/risk_models.hpp"
+
+#include "risk_models_internal.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace uap::risk {
+
+using core::PredictionSet;
+using core::Trajectory;
+using core::VehicleParameters;
+using detail::CheckObstacle;
+using detail::CheckPose;
+using detail::ego_steps;
+using detail::EgoStep;
+
+namespace {
+
+/// Separating-axis test of two oriented boxes given by centre, heading (cos, sin), half sizes.
+bool boxes_overlap(double ax, double ay, double ac, double as, double ahl, double ahw, double bx, double by,
+                   double bc, double bs, double bhl, double bhw) {
+  const double dx = bx - ax;
+  const double dy = by - ay;
+  const std::array<std::array<double, 2>, 4> axes{{{ac, as}, {-as, ac}, {bc, bs}, {-bs, bc}}};
+  for (const auto& u : axes) {
+    const double ra = ahl * std::abs(ac * u[0] + as * u[1]) + ahw * std::abs(-as * u[0] + ac * u[1]);
+    const double rb = bhl * std::abs(bc * u[0] + bs * u[1]) + bhw * std::abs(-bs * u[0] + bc * u[1]);
+    if (std::abs(dx * u[0] + dy * u[1]) > ra + rb) return false;
+  }
+  return true;
+}
+
+CheckDetail check_prepared(const UncertaintyRiskModel::Prepared& p, const RiskParameters& params,
+                           const Trajectory& traj, const VehicleParameters& ego, std::vector<EgoStep>& steps) {
+  CheckDetail out;
+  ego_steps(traj, ego, p.t0, p.dt, p.max_steps, steps);
+  const double r_ego = std::hypot(ego.length_m, ego.width_m) / 2.0;
+  double worst_rate = 0.0;
+  for (const CheckObstacle& co : p.checks) {
+    CheckDetail::Obstacle ob;
+    ob.obstacle_id = co.id;
+    const int C = co.members * co.modes;
+    ob.collides.assign(static_cast<std::size_t>(C), 0);
+    const double reach = r_ego + co.radius;
+    for (int c = 0; c < C; ++c) {
+      for (int t = 0; t < co.steps; ++t) {
+        const EgoStep& e = steps[static_cast<std::size_t>(t)];
+        if (!e.valid) continue;
+        const CheckPose& q = co.poses[static_cast<std::size_t>(c * co.steps + t)];
+        const double dx = q.x - e.box.cx;
+        const double dy = q.y - e.box.cy;
+        if (dx * dx + dy * dy > reach * reach) continue;
+        if (boxes_overlap(e.box.cx, e.box.cy, e.box.cos_yaw, e.box.sin_yaw, e.box.half_length, e.box.half_width, q.x,
+                          q.y, q.c, q.s, co.half_length, co.half_width)) {
+          ob.collides[static_cast<std::size_t>(c)] = 1;
+          break;
+        }
+      }
+    }
+    ob.member_rate.assign(static_cast<std::size_t>(co.members), 0.0);
+    int failed_members = 0;
+    for (int m = 0; m < co.members; ++m) {
+      double rate = 0.0;
+      for (int k = 0; k < co.modes; ++k) {
+        rate += co.weights[static_cast<std::size_t>(m * co.modes + k)] * ob.collides[static_cast<std::size_t>(m * co.modes + k)];
+      }
+      ob.member_rate[static_cast<std::size_t>(m)] = rate;
+      if (rate > params.cc_th1) ++failed_members;
+    }
+    ob.rate = static_cast<double>(failed_members) / co.members;
+    ob.pass = !(ob.rate > params.cc_th2);
+    if (!ob.pass && out.result.pass) {
+      out.result.pass = false;
+      out.result.collision_rate = ob.rate;
+      out.result.obstacle_id = co.id;
+    }
+    worst_rate = std::max(worst_rate, ob.rate);
+    out.obstacles.push_back(std::move(ob));
+  }
+  if (out.result.pass) out.result.collision_rate = worst_rate;
+  return out;
+}
+
+}  // namespace
+
+CheckDetail UncertaintyRiskModel::check(const Trajectory& trajectory) const {
+  std::lock_guard lock(mutex_);
+  if (!prepared_) throw std::logic_error("UncertaintyRiskModel::check: prepare() was not called");
+  workspace_->reserve(prepared_->max_steps, prepared_->max_components);
+  return check_prepared(*prepared_, params_, trajectory, prepared_->ego, workspace_->ego);
+}
+
+core::PreliminaryCheckResult UncertaintyRiskModel::preliminary_check(const Trajectory& trajectory,
+                                                                     const VehicleParameters& ego,
+                                                                     const PredictionSet& predictions) const {
+  std::unique_lock lock(mutex_);
+  ensure_prepared(predictions, ego);
+  workspace_->reserve(prepared_->max_steps, prepared_->max_components);
+  return check_prepared(*prepared_, params_, trajectory, prepared_->ego, workspace_->ego).result;
+}
+
+}  // namespace uap::risk
