@@ -4,6 +4,7 @@
 #include "uap_risk/risk_models.hpp"
 
 #include "risk_models_internal.hpp"
+#include "uap_core/collision.hpp"
 
 #include <algorithm>
 #include <array>
@@ -22,20 +23,6 @@ using detail::ego_steps;
 using detail::EgoStep;
 
 namespace {
-
-/// Separating-axis test of two oriented boxes given by centre, heading (cos, sin), half sizes.
-bool boxes_overlap(double ax, double ay, double ac, double as, double ahl, double ahw, double bx, double by,
-                   double bc, double bs, double bhl, double bhw) {
-  const double dx = bx - ax;
-  const double dy = by - ay;
-  const std::array<std::array<double, 2>, 4> axes{{{ac, as}, {-as, ac}, {bc, bs}, {-bs, bc}}};
-  for (const auto& u : axes) {
-    const double ra = ahl * std::abs(ac * u[0] + as * u[1]) + ahw * std::abs(-as * u[0] + ac * u[1]);
-    const double rb = bhl * std::abs(bc * u[0] + bs * u[1]) + bhw * std::abs(-bs * u[0] + bc * u[1]);
-    if (std::abs(dx * u[0] + dy * u[1]) > ra + rb) return false;
-  }
-  return true;
-}
 
 CheckDetail check_prepared(const UncertaintyRiskModel::Prepared& p, const RiskParameters& params,
                            const Trajectory& traj, const VehicleParameters& ego, std::vector<EgoStep>& steps) {
@@ -57,8 +44,8 @@ CheckDetail check_prepared(const UncertaintyRiskModel::Prepared& p, const RiskPa
         const double dx = q.x - e.box.cx;
         const double dy = q.y - e.box.cy;
         if (dx * dx + dy * dy > reach * reach) continue;
-        if (boxes_overlap(e.box.cx, e.box.cy, e.box.cos_yaw, e.box.sin_yaw, e.box.half_length, e.box.half_width, q.x,
-                          q.y, q.c, q.s, co.half_length, co.half_width)) {
+        const core::BoxFrame ego_box{e.box.cx, e.box.cy, e.box.cos_yaw, e.box.sin_yaw, e.box.half_length, e.box.half_width};
+        if (core::boxes_overlap(ego_box, core::BoxFrame{q.x, q.y, q.c, q.s, co.half_length, co.half_width})) {
           ob.collides[static_cast<std::size_t>(c)] = 1;
           break;
         }

@@ -1,5 +1,6 @@
 // Per-scenario results and their summary (SR, SR incl. late, CR, off-road rate, timeout rate, AS,
-// planning time per step), with CSV / JSON / Markdown writers and the CSV reader merge uses.
+// planning time per step) with their intervals (Wilson; bootstrap), CSV / JSON / Markdown writers and
+// the CSV reader merge uses.
 #pragma once
 
 #include "uap_core/atomic_file.hpp"
