@@ -45,12 +45,12 @@ void witness_succeeds(generator::ScenarioKind kind, int n) {
 
 const int kWitnessN = count_from_env("UAP_SIM_TEST_SCENARIOS", 500);
 
-TEST(Generator, WitnessSucceedsOnHighways) { witness_succeeds(generator::ScenarioKind::highway, kWitnessN); }
-TEST(Generator, WitnessSucceedsOnMerges) { witness_succeeds(generator::ScenarioKind::merge, kWitnessN); }
-TEST(Generator, WitnessSucceedsOnIntersections) { witness_succeeds(generator::ScenarioKind::intersection, kWitnessN); }
-TEST(Generator, WitnessSucceedsOnTJunctions) { witness_succeeds(generator::ScenarioKind::tjunction, kWitnessN); }
+TEST(Witness, SucceedsOnHighways) { witness_succeeds(generator::ScenarioKind::highway, kWitnessN); }
+TEST(Witness, SucceedsOnMerges) { witness_succeeds(generator::ScenarioKind::merge, kWitnessN); }
+TEST(Witness, SucceedsOnIntersections) { witness_succeeds(generator::ScenarioKind::intersection, kWitnessN); }
+TEST(Witness, SucceedsOnTJunctions) { witness_succeeds(generator::ScenarioKind::tjunction, kWitnessN); }
 
-TEST(Methods, WitnessIsResolvedByNameFromTheShippedFile) {
+TEST(Witness, IsResolvedByNameFromTheShippedFile) {
   const auto reg = sim::MethodRegistry::load(sim::MethodRegistry::default_file());
   const auto& w = reg.spec("witness");
   EXPECT_EQ(w.planner, "solution_replay");
