@@ -24,11 +24,19 @@ uap_install_package(TARGETS uap_refiner
   CONFIG_EXTRA "pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)\n"
   SHARE config)
 
+# uap_risk only for test_problem, which checks the risk term's harm against uap_risk's model;
+# the library itself never depends on it (DESIGN §3: no planner depends on uap_risk)
+if(BUILD_TESTING)
+  find_package(uap_risk REQUIRED)
+endif()
 set(UAP_IPOPT_OPTIONS_FILE "${UAP_REPO_ROOT}/third_party_configs/ipopt/ipopt.opt")
-uap_add_tests(TESTS test_nlp test_refiner test_config LIBS uap_refiner
+uap_add_tests(TESTS test_nlp test_refiner test_config test_problem LIBS uap_refiner
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/test
   DEFINITIONS UAP_REFINER_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/config/refiner.yaml"
               UAP_IPOPT_OPTIONS="${UAP_IPOPT_OPTIONS_FILE}")
 
 uap_add_benchmark(bench_refiner LIBS uap_refiner INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/test
   DEFINITIONS UAP_IPOPT_OPTIONS="${UAP_IPOPT_OPTIONS_FILE}")
+if(BUILD_TESTING)
+  target_link_libraries(test_problem PRIVATE uap_risk::uap_risk)
+endif()

@@ -12,6 +12,8 @@
   <depend>yaml-cpp</depend>
   <depend>coinor-libipopt-dev</depend>
   <test_depend>gtest</test_depend>
+  <!-- test_problem only: the risk term's harm against uap_risk's model; the library never links it -->
+  <test_depend>uap_risk</test_depend>
   <export>
     <build_type>cmake</build_type>
   </export>

@@ -30,9 +30,9 @@ refiner:
   risk:                                # w[m][k]/M * h * exp(-1/2 r^T (Sigma + s^2 I)^-1 r) per obstacle, member, mode, step
     enabled: true
     inflation_m: 1.5                   # s, isotropic spread added to Sigma for the vehicles' extent [m]
-    harm_c: -4.591                     # harm estimate h = max(harm_min, logistic(harm_c + harm_k * |dv|))
+    harm_c: -4.591                     # harm estimate h = max(harm_min, logistic(harm_c + harm_k * |dv|)), uap_risk's ignore-angle model
     harm_k: 0.185                      # [1/(m/s)]; dv = ego velocity - obstacle velocity (warm start)
-    harm_min: 0.05                     # floor of h
+    harm_min: 0.05                     # floor of h (uap_risk has none)
     cutoff_m: 10.0                     # drop terms whose mean is farther from the warm start [m]
   comparison:                          # refined vs sampled: eq. 4 + these comfort terms, the lower wins
     k_jerk: 1.0                        # per mean |jerk| over the plan [1/(m/s^3)]

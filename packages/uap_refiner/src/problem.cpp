@@ -178,6 +178,8 @@ RefinerProblem build_problem(const core::PlanningContext& ctx, const core::Traje
             }
             const core::Vec2 v_e = e.v * core::Vec2(std::cos(e.yaw), std::sin(e.yaw));
             const double dv = (v_e - v_o).norm();
+            // A constant of the term (warm start), so Ipopt never differentiates it. The logistic is
+            // uap_risk's ignore-angle injury model, copied: no planner depends on uap_risk (README).
             const double h =
                 std::max(config.risk.harm_min, logistic(config.risk.harm_c + config.risk.harm_k * dv));
             RiskTerm term;

@@ -30,6 +30,9 @@ struct RefinerWeights {
 struct RiskTermConfig {
   bool enabled = true;
   double inflation_m = 1.5;        ///< s, added isotropically to Sigma (ego and obstacle extent) [m]
+  // harm_c / harm_k are uap_risk's ignore-angle coefficients (occupant_injury with
+  // HarmModel::ignore_angle), copied because no planner may depend on uap_risk (DESIGN §3);
+  // test_problem checks the two against each other. harm_min is the refiner's own (uap_risk has no floor).
   double harm_c = -4.591;          ///< logistic intercept of the harm estimate (ignore-angle model)
   double harm_k = 0.185;           ///< logistic slope of the harm estimate [1/(m/s)]
   double harm_min = 0.05;          ///< floor of the harm estimate (slow / static encounters still repel)
