@@ -64,6 +64,39 @@ PaperFigures figures(const YAML::Node& n, const fs::path& file, const std::strin
   return f;
 }
 
+/// `over` laid over `base`: maps merge key by key (recursively), anything else replaces.
+YAML::Node overlay(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    out[key] = out[key] ? overlay(out[key], kv.second) : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
+/// A plan file, with `base: OTHER.yaml` resolved: the other plan (relative to this file's folder)
+/// with this file's `experiments` laid over it (so a sample plan names only what it changes).
+YAML::Node load_plan_yaml(const fs::path& file, int depth) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(file.string() + ": " + e.what());
+  }
+  const YAML::Node base = root["base"];
+  if (!base) return root;
+  if (depth >= 4) bad(file, "base", "plans based on plans more than 4 deep (a cycle?)");
+  const fs::path base_file = file.parent_path() / base.as<std::string>();
+  if (base_file.parent_path().lexically_normal() != file.parent_path().lexically_normal()) {
+    // relative paths inside a plan are read against the file given on the command line
+    bad(file, "base", "must name a plan in the same folder, got " + base.as<std::string>());
+  }
+  YAML::Node merged;
+  merged["experiments"] = overlay(load_plan_yaml(base_file, depth + 1)["experiments"], root["experiments"]);
+  return merged;
+}
+
 }  // namespace
 
 namespace detail {
@@ -99,12 +132,7 @@ fs::path ExperimentCell::dir(const fs::path& out, bool quick) const {
 }
 
 ExperimentPlan load_experiment_plan(const fs::path& file) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(file.string() + ": " + e.what());
-  }
+  const YAML::Node root = load_plan_yaml(file, 0);
   const YAML::Node top = root["experiments"];
   if (!top || !top.IsMap()) bad(file, "experiments", "missing (the plan's top-level map)");
   ExperimentPlan plan;
@@ -136,6 +164,8 @@ ExperimentPlan load_experiment_plan(const fs::path& file) {
     }
     s.optional = n["optional"].as<bool>(false);
     s.quick_count = n["quick_count"].as<int>(s.quick_count);
+    s.every = n["every"].as<int>(1);
+    if (s.every < 1) bad(file, where + ".every", "must be >= 1");
     plan.suites.push_back(s);
   }
 

@@ -76,6 +76,11 @@ std::vector<fs::path> suite_scenarios(const ExperimentSuite& s, const Experiment
   } else {
     files = list_scenarios(source);
   }
+  if (s.every > 1) {
+    std::vector<fs::path> picked;
+    for (std::size_t i = 0; i < files.size(); i += static_cast<std::size_t>(s.every)) picked.push_back(files[i]);
+    files = std::move(picked);
+  }
   return o.quick ? spread(files, s.quick_count) : files;
 }
 
@@ -202,8 +207,18 @@ ExperimentReport run_experiments(const ExperimentPlan& plan, const ExperimentOpt
     }
     for (const auto& c : plan.cases) used.insert(c.suite);
   }
+  for (const auto& name : o.suites) {
+    if (std::none_of(plan.suites.begin(), plan.suites.end(), [&](const ExperimentSuite& s) { return s.name == name; })) {
+      throw std::invalid_argument("experiments: --suites names '" + name + "', which the plan does not have");
+    }
+  }
   for (const auto& s : plan.suites) {
     if (!used.count(s.name)) continue;
+    if (!o.suites.empty() && std::find(o.suites.begin(), o.suites.end(), s.name) == o.suites.end()) {
+      present[s.name] = false;
+      log << "experiments: suite " << s.name << " not selected (--suites)\n";
+      continue;
+    }
     bool here = true;
     scenarios[s.name] = suite_scenarios(s, o, log, here);
     present[s.name] = here;

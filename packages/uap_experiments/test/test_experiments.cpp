@@ -109,6 +109,52 @@ TEST(Experiments, TablesOnlyComputesNothing) {
   fs::remove_all(dir);
 }
 
+TEST(Experiments, ABasedPlanOverridesOnlyWhatItNames) {
+  const fs::path dir = temp_dir("based");
+  (void)write_plan(dir, kTables);
+  std::ofstream(dir / "sample.yaml") << "base: plan.yaml\n"
+                                     << "experiments:\n"
+                                     << "  bootstrap_samples: 300\n"
+                                     << "  suites:\n"
+                                     << "    gen: {every: 2}\n";
+  const experiments::ExperimentPlan plan = experiments::load_experiment_plan(dir / "sample.yaml");
+  EXPECT_EQ(plan.bootstrap_samples, 300);
+  ASSERT_EQ(plan.suites.size(), 2u);
+  const auto& gen = plan.suites[0].name == "gen" ? plan.suites[0] : plan.suites[1];
+  EXPECT_EQ(gen.every, 2);
+  EXPECT_TRUE(gen.generate);       // the base's keys of the suite stay
+  EXPECT_EQ(gen.count, 5);
+  EXPECT_EQ(plan.tables.size(), 3u);  // the base's tables
+  std::ofstream(dir / "bad.yaml") << "base: plan.yaml\nexperiments:\n  suites:\n    gen: {every: 0}\n";
+  EXPECT_THROW((void)experiments::load_experiment_plan(dir / "bad.yaml"), std::invalid_argument);
+  std::ofstream(dir / "loop.yaml") << "base: loop.yaml\nexperiments: {}\n";
+  EXPECT_THROW((void)experiments::load_experiment_plan(dir / "loop.yaml"), std::invalid_argument);
+  fs::remove_all(dir);
+}
+
+TEST(Experiments, EveryThinsASuiteAndSuitesSelectsSome) {
+  const fs::path dir = temp_dir("every");
+  (void)write_plan(dir, kTables);
+  std::ofstream(dir / "sample.yaml") << "base: plan.yaml\nexperiments:\n  suites:\n    gen: {every: 2}\n";
+  const experiments::ExperimentPlan plan = experiments::load_experiment_plan(dir / "sample.yaml");
+  experiments::ExperimentOptions o;
+  o.out = dir / "out";
+  o.progress = false;
+  o.suites = {"gen"};
+  std::ostringstream log;
+  const experiments::ExperimentReport r = experiments::run_experiments(plan, o, log);
+  EXPECT_GT(r.cells_run, 0);
+  // 5 generated, split '' (all 5), every 2nd: 3 runs per cell
+  std::vector<experiments::ScenarioResult> rows;
+  std::vector<experiments::StepTime> steps;
+  experiments::read_result_dir(o.out / "cells/gen/ideal/sampling/cv", rows, steps);
+  EXPECT_EQ(rows.size(), 3u);
+  EXPECT_NE(log.str().find("suite absent not selected (--suites)"), std::string::npos) << log.str();
+  o.suites = {"nope"};
+  EXPECT_THROW((void)experiments::run_experiments(plan, o, log), std::invalid_argument);
+  fs::remove_all(dir);
+}
+
 TEST(Experiments, QuickRunWritesEveryTableThenResumesAndShardsToTheSameTables) {
   const fs::path dir = temp_dir("run");
   const experiments::ExperimentPlan plan = experiments::load_experiment_plan(write_plan(dir, kTables));

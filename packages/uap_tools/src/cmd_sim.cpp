@@ -303,6 +303,7 @@ struct ExperimentsArgs {
   std::string shard;
   bool quiet = false;
   bool tables_only = false;
+  std::vector<std::string> suites;
 };
 
 int run_experiments(const ExperimentsArgs& a) {
@@ -314,6 +315,7 @@ int run_experiments(const ExperimentsArgs& a) {
     o.jobs = std::max(1, a.jobs);
     o.progress = !a.quiet;
     o.tables_only = a.tables_only;
+    o.suites = a.suites;
     if (!a.shard.empty()) experiments::parse_shard(a.shard, o.shard_index, o.shard_count);
     const experiments::ExperimentReport rep = experiments::run_experiments(plan, o, std::cerr);
     for (const auto& t : rep.tables) {
@@ -437,6 +439,8 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   xp->add_flag("--quick", x->quick, "a few scenarios per suite and the tables marked quick (CI)");
   xp->add_option("--jobs", x->jobs, "worker processes (default 1)");
   xp->add_option("--shard", x->shard, "i/n: run the i-th of n disjoint sets of cell groups (tables show what is present)");
+  xp->add_option("--suites", x->suites, "run only these suites of the plan (comma-separated; the others count as absent)")
+      ->delimiter(',');
   xp->add_flag("--quiet", x->quiet, "no progress bars");
   xp->add_flag("--tables-only", x->tables_only,
                "compute nothing (no cell, Table 1 or case): write the tables from what DIR holds");

@@ -25,6 +25,7 @@ struct ExperimentSuite {
   std::string split;                 ///< with generate: train | validation | test | "" (all)
   bool optional = false;             ///< a missing folder skips the suite (e.g. ../shared absent)
   int quick_count = 4;               ///< scenarios of the suite under --quick (evenly spread)
+  int every = 1;                     ///< every n-th scenario of the sorted list (1 = all): sample plans
 };
 
 /// The paper's figures of one row (negative = not reported).
@@ -109,6 +110,7 @@ struct ExperimentOptions {
   int shard_count = 1;
   bool progress = true;
   bool tables_only = false;   ///< compute nothing: write the tables from the cells present
+  std::vector<std::string> suites;  ///< run only these suites (empty = all); the others count as absent
 };
 
 /// One evaluation of the plan: suite x method x planner x perception.
