@@ -63,7 +63,7 @@ TEST(BoxesOverlap, Basics) {
   EXPECT_TRUE(boxes_overlap(a, OrientedBox{Vec2(0.1, 0.1), 0.3, 0.5, 0.5}));
 }
 
-// FCL against CGAL's exact answer. Pairs within 1e-6 m of touching are ambiguous in floating point
+// FCL and the separating-axis test against CGAL's exact answer. Pairs within 1e-6 m of touching are ambiguous in floating point
 // (FCL's box-box test works with tolerances) and are skipped: a pair counts only when the answer is
 // the same for both boxes shrunk and both grown by 1e-6 m.
 TEST(BoxesOverlap, AgreesWithCgalOnRandomPairs) {
@@ -80,33 +80,12 @@ TEST(BoxesOverlap, AgreesWithCgalOnRandomPairs) {
     ++compared;
     overlapping += shrunk ? 1 : 0;
     ASSERT_EQ(boxes_overlap(a, b), shrunk) << "pair " << i;
+    // the inline separating-axis test of the hot paths agrees with both
+    ASSERT_EQ(boxes_overlap(BoxFrame::of(a), BoxFrame::of(b)), shrunk) << "pair " << i;
   }
   EXPECT_GT(compared, 9900);
   EXPECT_GT(overlapping, 2000);
   EXPECT_LT(overlapping, compared - 2000);
-}
-
-TEST(Collision, SeparatingAxisAgreesWithFclAndCgal) {
-  // The inline separating-axis test (hot paths) against FCL's narrowphase and CGAL's exact
-  // intersection on random pairs away from touching.
-  constexpr double kMargin = 1e-6;
-  std::mt19937 rng(11);
-  int compared = 0;
-  int overlapping = 0;
-  for (int i = 0; i < 10000; ++i) {
-    const OrientedBox a = random_box(rng, 6.0);
-    const OrientedBox b = random_box(rng, 6.0);
-    const bool shrunk = CGAL::do_intersect(cgal_box(a, -kMargin), cgal_box(b, -kMargin));
-    const bool grown = CGAL::do_intersect(cgal_box(a, kMargin), cgal_box(b, kMargin));
-    if (shrunk != grown) continue;
-    ++compared;
-    overlapping += shrunk ? 1 : 0;
-    const bool sat = boxes_overlap(BoxFrame::of(a), BoxFrame::of(b));
-    ASSERT_EQ(sat, shrunk) << "pair " << i;
-    ASSERT_EQ(sat, boxes_overlap(a, b)) << "pair " << i;
-  }
-  EXPECT_GT(compared, 9900);
-  EXPECT_GT(overlapping, 2000);
 }
 
 TEST(Collision, SeparatingAxisMarginGrowsBothBoxes) {

@@ -53,7 +53,7 @@ struct PairSet {
       centers.push_back(c);
       yaws.push_back(yaw);
       covs.push_back(s);
-      ego.push_back(risk::EgoBox::from(b));
+      ego.push_back(risk::EgoBox::of(b));
       obs.push_back(risk::ObstacleGaussian::from(c, yaw, 4.5, s));
     }
   }

@@ -114,10 +114,6 @@ double collision_probability_reference(const OrientedBox& ego_footprint, const V
   return p;
 }
 
-EgoBox EgoBox::from(const OrientedBox& box) {
-  return {box.center.x(), box.center.y(), std::cos(box.yaw), std::sin(box.yaw), box.length / 2.0, box.width / 2.0};
-}
-
 ObstacleGaussian ObstacleGaussian::from(const Vec2& center, double yaw, double length_m, const Mat2& cov) {
   return {center.x(), center.y(), std::cos(yaw) * length_m / 2.0, std::sin(yaw) * length_m / 2.0,
           cov(0, 0), 0.5 * (cov(0, 1) + cov(1, 0)), cov(1, 1)};
@@ -127,8 +123,8 @@ namespace detail {
 
 int bound_arguments(const EgoBox& ego, const ObstacleGaussian& g, double sigma_floor_m, double tail_sigma,
                     double* z) {
-  const double c = ego.cos_yaw;
-  const double s = ego.sin_yaw;
+  const double c = ego.c;
+  const double s = ego.s;
   // The covariance in the ego frame, floored and clamped as rotate_covariance() does (its
   // standard deviations and correlation), without square roots.
   const double cs = c * s;
@@ -204,8 +200,8 @@ double collision_probability_bound(const EgoBox& ego, const ObstacleGaussian& g,
 }
 
 double collision_probability(const EgoBox& ego, const ObstacleGaussian& g, double sigma_floor_m, double tail_sigma) {
-  const double c = ego.cos_yaw;
-  const double s = ego.sin_yaw;
+  const double c = ego.c;
+  const double s = ego.s;
   const FrameCovariance f = rotate_covariance(c, s, g.sxx, g.sxy, g.syy, sigma_floor_m);
   const double dx = g.mx - ego.cx;
   const double dy = g.my - ego.cy;

@@ -44,8 +44,7 @@ CheckDetail check_prepared(const UncertaintyRiskModel::Prepared& p, const RiskPa
         const double dx = q.x - e.box.cx;
         const double dy = q.y - e.box.cy;
         if (dx * dx + dy * dy > reach * reach) continue;
-        const core::BoxFrame ego_box{e.box.cx, e.box.cy, e.box.cos_yaw, e.box.sin_yaw, e.box.half_length, e.box.half_width};
-        if (core::boxes_overlap(ego_box, core::BoxFrame{q.x, q.y, q.c, q.s, co.half_length, co.half_width})) {
+        if (core::boxes_overlap(e.box, core::BoxFrame{q.x, q.y, q.c, q.s, co.half_length, co.half_width})) {
           ob.collides[static_cast<std::size_t>(c)] = 1;
           break;
         }

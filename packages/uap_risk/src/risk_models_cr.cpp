@@ -49,8 +49,8 @@ HeadingCollisionState harm_state(const PreparedObstacle& po, const PreparedGauss
   HeadingCollisionState cs;
   cs.ego_x = e.box.cx;
   cs.ego_y = e.box.cy;
-  cs.ego_cos = e.box.cos_yaw;
-  cs.ego_sin = e.box.sin_yaw;
+  cs.ego_cos = e.box.c;
+  cs.ego_sin = e.box.s;
   cs.ego_v = e.v;
   cs.ego_mass_kg = ego.mass_kg;
   cs.obs_x = pg.g.mx;

@@ -236,8 +236,8 @@ void ego_steps(const Trajectory& traj, const VehicleParameters& ego, double t0, 
     const core::State& s = traj.states[static_cast<std::size_t>(j)];
     e.valid = true;
     e.box = {s.x, s.y, std::cos(s.yaw), std::sin(s.yaw), hl, hw};
-    const double ex = std::abs(e.box.cos_yaw) * hl + std::abs(e.box.sin_yaw) * hw;
-    const double ey = std::abs(e.box.sin_yaw) * hl + std::abs(e.box.cos_yaw) * hw;
+    const double ex = std::abs(e.box.c) * hl + std::abs(e.box.s) * hw;
+    const double ey = std::abs(e.box.s) * hl + std::abs(e.box.c) * hw;
     e.aabb = {s.x - ex, s.x + ex, s.y - ey, s.y + ey};
     e.v = s.v;
     e.yaw = s.yaw;

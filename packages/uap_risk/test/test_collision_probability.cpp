@@ -107,7 +107,7 @@ TEST(RectangleProbability, MatchesMonteCarloOnThousandRandomCases) {
     const double mc = monte_carlo(bank, mean, cov, rect);
     // The hot path's form (batched Phi, fused rectangles) on the same rectangle: an obstacle of
     // length 0 puts its three Gaussians on the mean, so P is the rectangle's mass.
-    const double fused = collision_probability(EgoBox::from(rect), ObstacleGaussian::from(mean, 0.0, 0.0, cov));
+    const double fused = collision_probability(EgoBox::of(rect), ObstacleGaussian::from(mean, 0.0, 0.0, cov));
     EXPECT_NEAR(fused, exact, 1e-12) << "case " << i;
     const double se = std::sqrt(std::max(exact * (1.0 - exact), 0.0) / kSamples);
     ASSERT_GE(exact, 0.0);
@@ -185,7 +185,7 @@ TEST(CollisionProbability, FusedEqualsTheLiteralThreeByThree) {
     const double len = 4.0 + u(rng);
     const Mat2 cov = covariance(0.2 + std::abs(u(rng)), 0.2 + std::abs(u(rng)), 0.995 * u(rng));
     const double literal = collision_probability_reference(ego, center, yaw, len, cov);
-    const double fused = collision_probability(EgoBox::from(ego), ObstacleGaussian::from(center, yaw, len, cov));
+    const double fused = collision_probability(EgoBox::of(ego), ObstacleGaussian::from(center, yaw, len, cov));
     EXPECT_NEAR(fused, literal, 1e-12) << i;
     EXPECT_GE(fused, 0.0);
     EXPECT_LE(fused, 1.0 + 1e-12);
@@ -234,7 +234,7 @@ TEST(CollisionProbability, BoundIsNeverBelowTheProbability) {
       cov = R.toRotationMatrix() * D * R.toRotationMatrix().transpose();
       cov(1, 0) = cov(0, 1);
     }
-    const EgoBox e = EgoBox::from(ego);
+    const EgoBox e = EgoBox::of(ego);
     const ObstacleGaussian g = ObstacleGaussian::from(center, yaw, len, cov);
     const double p = collision_probability(e, g);
     const double b = collision_probability_bound(e, g);
@@ -257,7 +257,7 @@ TEST(CollisionProbability, FarIsExactlyZero) {
   ego.length = 4.5;
   ego.width = 1.8;
   const Mat2 cov = covariance(0.5, 0.5, 0.3);
-  EXPECT_EQ(collision_probability(EgoBox::from(ego), ObstacleGaussian::from(Vec2(30.0, 0.0), 0.0, 4.5, cov)), 0.0);
+  EXPECT_EQ(collision_probability(EgoBox::of(ego), ObstacleGaussian::from(Vec2(30.0, 0.0), 0.0, 4.5, cov)), 0.0);
 }
 
 }  // namespace

@@ -14,7 +14,7 @@
 namespace uap::core {
 
 /// Do two oriented boxes overlap (touching counts)? FCL narrowphase (agrees with the separating-axis
-/// test below: test Collision.SeparatingAxisAgreesWithFcl).
+/// test below on random pairs: test BoxesOverlap.AgreesWithCgalOnRandomPairs).
 [[nodiscard]] bool boxes_overlap(const OrientedBox& a, const OrientedBox& b);
 
 /// An oriented box as the separating-axis test takes it: centre, heading as (cos, sin), half sizes.

@@ -3,6 +3,7 @@
 // rectangles' own rotated frame with Genz's bivariate normal method.
 #pragma once
 
+#include "uap_core/collision.hpp"
 #include "uap_core/geometry.hpp"
 
 #include <array>
@@ -42,17 +43,9 @@ inline constexpr double kTailClipSigma = 8.5;
                                                      double obstacle_yaw, double obstacle_length_m, const Mat2& cov,
                                                      double sigma_floor_m = 1e-6);
 
-/// The ego footprint in the form the hot path wants (centre, heading as cos/sin, half sizes).
-struct EgoBox {
-  double cx = 0.0;
-  double cy = 0.0;
-  double cos_yaw = 1.0;
-  double sin_yaw = 0.0;
-  double half_length = 0.0;
-  double half_width = 0.0;
-
-  [[nodiscard]] static EgoBox from(const OrientedBox& box);
-};
+/// The ego footprint in the form the hot path wants (centre, heading as cos/sin, half sizes): the
+/// separating-axis test's box of uap_core (`EgoBox::of(box)`).
+using EgoBox = core::BoxFrame;
 
 /// One obstacle Gaussian in the hot path's form: centre mean, offset of the front centre from it
 /// ((l/2)(cos yaw, sin yaw)) and the covariance entries.
