@@ -1,6 +1,8 @@
 // Evaluation harness: scenario lists, shards, worker processes (fork), progress bar with ETA.
 #include "uap_experiments/evaluation.hpp"
 
+#include "uap_core/parallel.hpp"
+
 #include "uap_scenario/io.hpp"
 #include "uap_sim/oracle.hpp"
 #include "uap_generator/solution.hpp"
@@ -403,64 +405,29 @@ EvaluationOutput evaluate(const EvaluationRequest& req, std::ostream& progress_o
     const fs::path tmp = fs::temp_directory_path() / ("uap_eval_" + std::to_string(::getpid()) + "_" +
                                                       std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
     fs::create_directories(tmp);
-    int pipefd[2];
-    if (::pipe(pipefd) != 0) throw std::runtime_error("evaluate: pipe() failed");
-    std::vector<pid_t> children;
-    std::cout.flush();
-    std::cerr.flush();
     progress_out.flush();
-    for (int j = 0; j < jobs; ++j) {
-      const pid_t pid = ::fork();
-      if (pid < 0) throw std::runtime_error("evaluate: fork() failed");
-      if (pid == 0) {
-        ::close(pipefd[0]);
-        int rc = 0;
-        try {
-          std::vector<ScenarioResult> res;
-          std::vector<StepTime> st;
-          for (const std::size_t i : worker_tasks(tasks, static_cast<std::size_t>(j), static_cast<std::size_t>(jobs))) {
-            run_task(i, res, st);
-            const char b = 1;
-            if (::write(pipefd[1], &b, 1) != 1) rc = 3;
-          }
-          std::ostringstream r, s;
-          write_results_csv(r, res);
-          write_steps_csv(s, st);
-          write_file_atomically(tmp / ("results_" + std::to_string(j) + ".csv"), r.str());
-          write_file_atomically(tmp / ("steps_" + std::to_string(j) + ".csv"), s.str());
-        } catch (const std::exception& e) {
-          std::fprintf(stderr, "uap evaluate: worker %d: %s\n", j, e.what());
-          rc = 4;
-        }
-        ::close(pipefd[1]);
-        ::_exit(rc);
-      }
-      children.push_back(pid);
-    }
-    ::close(pipefd[1]);
-    show(0);
-    int done = 0;
-    char buf[256];
-    for (;;) {
-      const ssize_t n = ::read(pipefd[0], buf, sizeof buf);
-      if (n > 0) {
-        done += static_cast<int>(n);
-        show(done);
-      } else if (n == 0 || errno != EINTR) {
-        break;
-      }
-    }
-    ::close(pipefd[0]);
-    bool ok = true;
-    for (const pid_t pid : children) {
-      int status = 0;
-      ::waitpid(pid, &status, 0);
-      ok = ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    }
-    if (!ok) {
+    try {
+      (void)core::run_workers(
+          jobs,
+          [&](int j, const std::function<void()>& tick) {
+            std::vector<ScenarioResult> res;
+            std::vector<StepTime> st;
+            for (const std::size_t i : worker_tasks(tasks, static_cast<std::size_t>(j), static_cast<std::size_t>(jobs))) {
+              run_task(i, res, st);
+              tick();
+            }
+            std::ostringstream r, s;
+            write_results_csv(r, res);
+            write_steps_csv(s, st);
+            write_file_atomically(tmp / ("results_" + std::to_string(j) + ".csv"), r.str());
+            write_file_atomically(tmp / ("steps_" + std::to_string(j) + ".csv"), s.str());
+            return std::string();
+          },
+          show, "uap evaluate");
+    } catch (const std::exception&) {
       std::error_code ec;
       fs::remove_all(tmp, ec);
-      throw std::runtime_error("evaluate: a worker process failed");
+      throw;
     }
     for (int j = 0; j < jobs; ++j) {
       auto r = read_results_csv(tmp / ("results_" + std::to_string(j) + ".csv"));
