@@ -1,5 +1,7 @@
 // The nodes' command line (CLI11) and the timeouts file.
 #include "uap_dds/nodes.hpp"
+
+#include "uap_core/yaml_file.hpp"
 #include "uap_dds/session.hpp"
 
 #include <CLI/CLI.hpp>
@@ -19,12 +21,7 @@ const char* node_name(NodeRole role) {
 }
 
 NodeTimeouts load_timeouts(const std::filesystem::path& file) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(file.string() + ": cannot read: " + e.what());
-  }
+  const YAML::Node root = core::load_yaml_file(file, "");
   NodeTimeouts t;
   const YAML::Node n = root["timeouts"];
   if (!n) return t;

@@ -5,6 +5,7 @@
 #include "gen_internal.hpp"
 #include "uap_core/parallel.hpp"
 #include "uap_core/occupancy.hpp"
+#include "uap_core/yaml_file.hpp"
 #include "uap_scenario/io.hpp"
 #include "uap_core/atomic_file.hpp"
 #include "uap_core/collision.hpp"
@@ -210,14 +211,7 @@ scenario::ObstacleState obstacle_state(const Track& t, std::size_t i, int step) 
 
 GeneratorConfig load_generator_config(const std::filesystem::path& file) {
   GeneratorConfig c;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(file.string() + ": cannot read generator config: " + e.what());
-  }
-  const YAML::Node g = root["generator"];
-  if (!g || !g.IsMap()) throw std::runtime_error(file.string() + ": no 'generator' map");
+  const YAML::Node g = core::load_yaml_map(file, "generator", "generator config");
   auto fs = fields(c);
   for (const auto& kv : g) {
     const std::string key = kv.first.as<std::string>();

@@ -1,6 +1,7 @@
 // Method registry (methods.yaml) and the planner / predictor / risk-model factory registries.
 #include "uap_sim/methods.hpp"
 
+#include "uap_core/yaml_file.hpp"
 #include "uap_prediction/constant_velocity.hpp"
 #include "uap_prediction/network_predictor.hpp"
 #include "uap_risk/parameters.hpp"
@@ -196,14 +197,7 @@ std::vector<std::string> planner_types() {
 MethodRegistry MethodRegistry::load(const std::filesystem::path& file) {
   MethodRegistry reg;
   reg.file_ = file;
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(file.string() + ": cannot read methods: " + e.what());
-  }
-  const YAML::Node methods = root["methods"];
-  if (!methods || !methods.IsMap()) throw std::runtime_error(file.string() + ": no 'methods' map");
+  const YAML::Node methods = core::load_yaml_map(file, "methods", "methods");
   for (const auto& kv : methods) {
     MethodSpec m;
     m.name = kv.first.as<std::string>();

@@ -1,6 +1,7 @@
 // Perception limits: range, line-of-sight occlusion, Gaussian position noise, observed histories.
 #include "uap_sim/perception.hpp"
 
+#include "uap_core/yaml_file.hpp"
 #include "uap_sim/config_paths.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -42,15 +43,7 @@ PerceptionConfig parse_preset(const YAML::Node& n, const std::string& name, cons
 }
 
 YAML::Node load_presets(const std::filesystem::path& file) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file.string());
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(file.string() + ": cannot read perception presets: " + e.what());
-  }
-  const YAML::Node presets = root["presets"];
-  if (!presets || !presets.IsMap()) throw std::runtime_error(file.string() + ": no 'presets' map");
-  return presets;
+  return core::load_yaml_map(file, "presets", "perception presets");
 }
 
 }  // namespace

@@ -1,0 +1,33 @@
+// The project's one way to open a YAML config file: parse errors become std::runtime_error naming
+// the file and what was being read. Header-only, and the one uap_core header that needs yaml-cpp:
+// include it only from packages that link yaml-cpp (uap_core itself does not).
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+namespace uap::core {
+
+/// The parsed file. Throws std::runtime_error "<file>: cannot read[ <what>]: <parser message>".
+[[nodiscard]] inline YAML::Node load_yaml_file(const std::filesystem::path& file, const std::string& what) {
+  try {
+    return YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(file.string() + ": cannot read" + (what.empty() ? "" : " " + what) + ": " + e.what());
+  }
+}
+
+/// The file's top-level `key`, which must be a map. Throws std::runtime_error as load_yaml_file, or
+/// "<file>: no '<key>' map".
+[[nodiscard]] inline YAML::Node load_yaml_map(const std::filesystem::path& file, const std::string& key,
+                                              const std::string& what) {
+  const YAML::Node root = load_yaml_file(file, what);
+  YAML::Node map = root[key];
+  if (!map || !map.IsMap()) throw std::runtime_error(file.string() + ": no '" + key + "' map");
+  return map;
+}
+
+}  // namespace uap::core
