@@ -99,35 +99,18 @@ Trajectory emergency_braking(const State& ego, const VehicleParameters& vehicle,
 }
 
 VehicleParameters commonroad_vehicle(int type_id) {
-  // CommonRoad's vehicle models 1-3 (vehicle parameters of the CommonRoad benchmark)
-  struct Row {
-    const char* name;
-    double length_m, width_m, mass_kg, front_axle_m, rear_axle_m, max_steer_rad, v_min_mps, v_max_mps, v_switch_mps;
-  };
-  static constexpr Row kRows[] = {
-      {"ford_escort", 4.298, 1.674, 1225.9, 0.884, 1.509, 0.910, -13.9, 45.8, 4.755},  // type 1
-      {"bmw_320i", 4.508, 1.610, 1093.3, 1.156, 1.423, 1.066, -13.6, 50.8, 7.319},  // type 2
-      {"vw_vanagon", 4.569, 1.844, 1478.9, 1.151, 1.321, 1.023, -11.2, 41.7, 7.824},  // type 3
+  // CommonRoad's vehicle models 1-3: name, length, width, mass, a, b, max steer, max steer rate,
+  // v_min, v_max, v_switch, a_max
+  static const VehicleParameters kTypes[] = {
+      {"ford_escort", 4.298, 1.674, 1225.9, 0.884, 1.509, 0.910, 0.4, -13.9, 45.8, 4.755, 11.5},
+      {"bmw_320i", 4.508, 1.610, 1093.3, 1.156, 1.423, 1.066, 0.4, -13.6, 50.8, 7.319, 11.5},
+      {"vw_vanagon", 4.569, 1.844, 1478.9, 1.151, 1.321, 1.023, 0.4, -11.2, 41.7, 7.824, 11.5},
   };
   if (type_id < 1 || type_id > 3) {
     throw std::invalid_argument("commonroad_vehicle: unknown CommonRoad vehicle type " + std::to_string(type_id) +
                                 " (expected 1, 2 or 3)");
   }
-  const Row& r = kRows[type_id - 1];
-  VehicleParameters p;
-  p.a_max_mps2 = 11.5;
-  p.max_steer_rate_radps = 0.4;
-  p.name = r.name;
-  p.length_m = r.length_m;
-  p.width_m = r.width_m;
-  p.mass_kg = r.mass_kg;
-  p.front_axle_m = r.front_axle_m;
-  p.rear_axle_m = r.rear_axle_m;
-  p.max_steer_rad = r.max_steer_rad;
-  p.v_min_mps = r.v_min_mps;
-  p.v_max_mps = r.v_max_mps;
-  p.v_switch_mps = r.v_switch_mps;
-  return p;
+  return kTypes[type_id - 1];
 }
 
 std::vector<Vec2> resample_polyline(const std::vector<Vec2>& pts, std::size_t n) {
