@@ -49,7 +49,7 @@ TEST(Generator, RecordedTrafficHasNoOverlapAndStaysOnTheRoad) {
         ++states;
         if (!area.contains(boxes.back())) {
           ++off_road;
-          ADD_FAILURE() << sc.benchmark_id << " (" << sim::to_string(kind) << ", seed " << g.seed << "): obstacle "
+          ADD_FAILURE() << sc.benchmark_id << " (" << generator::to_string(kind) << ", seed " << g.seed << "): obstacle "
                         << o.id << " leaves the road at step " << k;
         }
       }
@@ -58,7 +58,7 @@ TEST(Generator, RecordedTrafficHasNoOverlapAndStaysOnTheRoad) {
           if ((boxes[a].center - boxes[b].center).norm() > 0.5 * (boxes[a].length + boxes[b].length) + 3.0) continue;
           if (core::boxes_overlap(boxes[a], boxes[b])) {
             ++overlaps;
-            ADD_FAILURE() << sc.benchmark_id << " (" << sim::to_string(kind) << ", seed " << g.seed << "): obstacles "
+            ADD_FAILURE() << sc.benchmark_id << " (" << generator::to_string(kind) << ", seed " << g.seed << "): obstacles "
                           << ids[a] << " and " << ids[b] << " overlap at step " << k;
           }
         }
@@ -89,13 +89,13 @@ TEST(Generator, KindsHaveTheirRoadsAndARoute) {
     EXPECT_LE(lanes, 4);
     for (const auto kind : generator::parse_kinds("")) {
       const auto g = generator::generate_scenario(kind, 400 + i, "ZAM_UAPTest-1_1_T-1");
-      EXPECT_FALSE(g.scenario.obstacles.empty()) << sim::to_string(kind);
+      EXPECT_FALSE(g.scenario.obstacles.empty()) << generator::to_string(kind);
       ASSERT_EQ(g.scenario.planning_problems.size(), 1u);
       const auto& goal = g.scenario.planning_problems.front().goals.front();
       EXPECT_TRUE(goal.position.has_value());
       EXPECT_LT(goal.time_step.lo, goal.time_step.hi);
       EXPECT_TRUE(scenario::find_route(g.scenario, g.scenario.planning_problems.front()).has_value())
-          << sim::to_string(kind) << " " << i;
+          << generator::to_string(kind) << " " << i;
     }
   }
 }

@@ -77,7 +77,7 @@ void BM_GenerateScenario(benchmark::State& state) {
     auto g = generator::generate_scenario(kind, seed++, "ZAM_UAPBench-1_1_T-1");
     benchmark::DoNotOptimize(g.scenario.obstacles.size());
   }
-  state.SetLabel(std::string(sim::to_string(kind)));
+  state.SetLabel(std::string(generator::to_string(kind)));
 }
 BENCHMARK(BM_GenerateScenario)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 

@@ -69,7 +69,7 @@ int run_generate(const GenerateArgs& a) {
     std::map<std::string, int> per_kind, per_split;
     int rare = 0;
     for (const auto& e : entries) {
-      ++per_kind[std::string(sim::to_string(e.kind))];
+      ++per_kind[std::string(generator::to_string(e.kind))];
       ++per_split[e.split];
       rare += e.rare.empty() ? 0 : 1;
     }
