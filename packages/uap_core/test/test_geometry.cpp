@@ -1,4 +1,5 @@
 // Tests of geometry.hpp and vehicle.hpp: boxes, angles, areas, CommonRoad vehicle parameters.
+#include "uap_core/enum_names.hpp"
 #include "uap_core/geometry.hpp"
 #include "uap_core/vehicle.hpp"
 
@@ -150,6 +151,21 @@ TEST(ResamplePolyline, EqualArcLengthFractionsWithExactEnds) {
   for (const auto& p : z) EXPECT_EQ(p, Vec2(2, 2));
   EXPECT_THROW((void)uap::core::resample_polyline({{0, 0}}, 3), std::invalid_argument);
   EXPECT_THROW((void)uap::core::resample_polyline(l, 1), std::invalid_argument);
+}
+
+}  // namespace
+
+namespace {
+
+enum class Colour { red, green, blue };
+constexpr uap::core::EnumName<Colour> kColours[] = {{Colour::red, "red"}, {Colour::green, "green"}};
+
+TEST(EnumNames, OneTableForPrintingAndParsing) {
+  EXPECT_EQ(uap::core::enum_name(kColours, Colour::green, "?"), "green");
+  EXPECT_EQ(uap::core::enum_name(kColours, Colour::blue, "?"), "?");
+  EXPECT_EQ(uap::core::enum_from_name(kColours, "red"), Colour::red);
+  EXPECT_FALSE(uap::core::enum_from_name(kColours, "blue").has_value());
+  EXPECT_EQ(uap::core::enum_names_list(kColours), "red, green");
 }
 
 }  // namespace

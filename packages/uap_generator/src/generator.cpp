@@ -3,6 +3,7 @@
 #include "uap_generator/generator.hpp"
 
 #include "gen_internal.hpp"
+#include "uap_core/enum_names.hpp"
 #include "uap_core/parallel.hpp"
 #include "uap_core/occupancy.hpp"
 #include "uap_core/yaml_file.hpp"
@@ -31,21 +32,19 @@
 namespace uap::generator {
 using core::Vec2;
 
-std::string_view to_string(ScenarioKind k) {
-  switch (k) {
-    case ScenarioKind::highway: return "highway";
-    case ScenarioKind::merge: return "merge";
-    case ScenarioKind::intersection: return "intersection";
-    case ScenarioKind::tjunction: return "tjunction";
-  }
-  return "highway";
-}
+namespace {
+constexpr core::EnumName<ScenarioKind> kKindNames[] = {{ScenarioKind::highway, "highway"},
+                                                       {ScenarioKind::merge, "merge"},
+                                                       {ScenarioKind::intersection, "intersection"},
+                                                       {ScenarioKind::tjunction, "tjunction"}};
+}  // namespace
+
+std::string_view to_string(ScenarioKind k) { return core::enum_name(kKindNames, k, "highway"); }
 
 ScenarioKind parse_kind(std::string_view s) {
-  for (const auto k : {ScenarioKind::highway, ScenarioKind::merge, ScenarioKind::intersection, ScenarioKind::tjunction}) {
-    if (to_string(k) == s) return k;
-  }
-  throw std::invalid_argument("unknown scenario kind '" + std::string(s) + "' (valid: highway, merge, intersection, tjunction)");
+  if (const auto k = core::enum_from_name(kKindNames, s)) return *k;
+  throw std::invalid_argument("unknown scenario kind '" + std::string(s) + "' (valid: " + core::enum_names_list(kKindNames) +
+                              ")");
 }
 
 std::vector<ScenarioKind> parse_kinds(const std::string& list) {

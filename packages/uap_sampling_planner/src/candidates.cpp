@@ -3,6 +3,8 @@
 // in reference frames looked up once per longitudinal profile (straight past the path's ends).
 #include "uap_sampling_planner/candidates.hpp"
 
+#include "uap_core/enum_names.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -15,12 +17,10 @@ constexpr double kFoldMargin = 1e-6;         // 1 - kappa d must stay above it (
 }  // namespace
 
 std::string_view to_string(CandidateKind k) {
-  switch (k) {
-    case CandidateKind::primary: return "primary";
-    case CandidateKind::emergency_brake: return "emergency_brake";
-    case CandidateKind::emergency_accelerate: return "emergency_accelerate";
-  }
-  return "unknown";
+  static constexpr core::EnumName<CandidateKind> kNames[] = {{CandidateKind::primary, "primary"},
+                                                             {CandidateKind::emergency_brake, "emergency_brake"},
+                                                             {CandidateKind::emergency_accelerate, "emergency_accelerate"}};
+  return core::enum_name(kNames, k, "unknown");
 }
 
 FrenetStart FrenetStart::from(const core::FrenetState& f) {
@@ -37,12 +37,10 @@ FrenetStart FrenetStart::from(const core::FrenetState& f) {
 }
 
 std::string_view to_string(Longitudinal l) {
-  switch (l) {
-    case Longitudinal::velocity_keeping: return "velocity_keeping";
-    case Longitudinal::short_velocity_keeping: return "short_velocity_keeping";
-    case Longitudinal::position_target: return "position_target";
-  }
-  return "unknown";
+  static constexpr core::EnumName<Longitudinal> kNames[] = {{Longitudinal::velocity_keeping, "velocity_keeping"},
+                                                            {Longitudinal::short_velocity_keeping, "short_velocity_keeping"},
+                                                            {Longitudinal::position_target, "position_target"}};
+  return core::enum_name(kNames, l, "unknown");
 }
 
 void end_velocities(double v0, const std::optional<core::Interval>& goal_velocity, double v_limit, double a_max,

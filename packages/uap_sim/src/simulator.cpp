@@ -3,6 +3,7 @@
 #include "uap_sim/simulator.hpp"
 
 #include "uap_core/collision.hpp"
+#include "uap_core/enum_names.hpp"
 #include "uap_core/occupancy.hpp"
 #include "uap_scenario/goal.hpp"
 #include "uap_scenario/routing.hpp"
@@ -18,21 +19,18 @@
 
 namespace uap::sim {
 
-std::string_view to_string(Outcome o) {
-  switch (o) {
-    case Outcome::success: return "success";
-    case Outcome::late: return "late";
-    case Outcome::collision: return "collision";
-    case Outcome::off_road: return "off_road";
-    case Outcome::timeout: return "timeout";
-  }
-  return "timeout";
-}
+namespace {
+constexpr core::EnumName<Outcome> kOutcomeNames[] = {{Outcome::success, "success"},
+                                                     {Outcome::late, "late"},
+                                                     {Outcome::collision, "collision"},
+                                                     {Outcome::off_road, "off_road"},
+                                                     {Outcome::timeout, "timeout"}};
+}  // namespace
+
+std::string_view to_string(Outcome o) { return core::enum_name(kOutcomeNames, o, "timeout"); }
 
 Outcome parse_outcome(std::string_view s) {
-  for (const Outcome o : {Outcome::success, Outcome::late, Outcome::collision, Outcome::off_road, Outcome::timeout}) {
-    if (to_string(o) == s) return o;
-  }
+  if (const auto o = core::enum_from_name(kOutcomeNames, s)) return *o;
   throw std::invalid_argument("unknown outcome '" + std::string(s) + "'");
 }
 
