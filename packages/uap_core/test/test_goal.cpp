@@ -12,6 +12,15 @@ namespace {
 
 Polygon2 box(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
 
+/// A goal state: the step window [lo, hi] and a box area [x0, x1] x [y0, y1].
+GoalState window_box(int lo, int hi, double x0, double y0, double x1, double y1) {
+  GoalState g;
+  g.step_lo = lo;
+  g.step_hi = hi;
+  g.areas.push_back(GoalArea::from_polygon(box(x0, y0, x1, y1)));
+  return g;
+}
+
 State at(double x, double y, double yaw = 0.0, double v = 5.0) {
   State s;
   s.x = x;
@@ -46,10 +55,7 @@ TEST(Orientation, IntervalsAreComparedModuloTwoPi) {
 // One goal state with every field kind: each condition can fail alone, and the check names it.
 TEST(PlanningGoal, EveryFieldKindIsCheckedAndNamed) {
   PlanningGoal goal;
-  GoalState g;
-  g.step_lo = 40;
-  g.step_hi = 42;
-  g.areas.push_back(GoalArea::from_polygon(box(10, -1, 14, 1)));
+  GoalState g = window_box(40, 42, 10, -1, 14, 1);
   g.areas.push_back(GoalArea::circle({30, 0}, 1.0));
   g.velocity = Interval{2.0, 4.0};
   g.orientation = Interval{-0.2, 0.2};
@@ -69,14 +75,8 @@ TEST(PlanningGoal, EveryFieldKindIsCheckedAndNamed) {
 
 TEST(PlanningGoal, AnyGoalStateReachedIsSuccessAndNamesWhichOne) {
   PlanningGoal goal;
-  GoalState first;
-  first.step_lo = 10;
-  first.step_hi = 12;
-  first.areas.push_back(GoalArea::from_polygon(box(0, -1, 2, 1)));
-  GoalState second;
-  second.step_lo = 50;
-  second.step_hi = 60;
-  second.areas.push_back(GoalArea::from_polygon(box(40, -1, 44, 1)));
+  const GoalState first = window_box(10, 12, 0, -1, 2, 1);
+  const GoalState second = window_box(50, 60, 40, -1, 44, 1);
   goal.states = {first, second};
   EXPECT_FALSE(goal.check(at(42, 0), 20).reached);
   const GoalCheck c = goal.check(at(42, 0), 55);

@@ -3,15 +3,10 @@
 # SAU first, then deterministic, the SAU&LAU variants and the ensembles. Resumable: finished
 # members are skipped, an interrupted member continues from its last epoch checkpoint.
 #   packages/uap_prediction/scripts/train_model_set.sh [UAP_BINARY] [JOBS]
-# Data: `uap generate --out /tmp/uap_prediction_data --preset paper --seed 1 --jobs 2` (made here
+# Data: `uap generate --out out/uap_prediction_data --preset paper --seed 1 --jobs 2` (made here
 # when missing). Log: stderr (run it under nohup ... > train.log 2>&1 &).
-set -euo pipefail
-# One BLAS thread per process: members already run in parallel processes (TOOLCHAIN §3).
-export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-here="$(cd "$(dirname "$0")/.." && pwd)"
-uap="${1:-uap}"
+source "$(dirname "$0")/common.sh"
 jobs="${2:-2}"
-data="${UAP_PREDICTION_DATA:-/tmp/uap_prediction_data}"
 if [ ! -f "$data/split.json" ]; then
   "$uap" generate --out "$data" --preset paper --seed 1 --jobs "$jobs"
 fi

@@ -53,6 +53,13 @@ core::PlanningContext context_of(const Scene& scene, const core::PredictionSet& 
 }
 
 /// A goal band on the scene's path: arc lengths [s_lo, s_hi], offsets [d_lo, d_hi], window [t_lo, t_hi] s.
+/// A straight road from x = -30 to 400 m between the lateral offsets y_right and y_left [m].
+Scene straight_road(double y_right, double y_left) {
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 400.0, y_right, y_left);
+  return scene;
+}
+
 core::PlanningGoal band(const Scene& scene, double s_lo, double s_hi, double t_lo, double t_hi, double d_lo = -1.75,
                         double d_hi = 1.75) {
   return core::PlanningGoal::on_path(scene.reference, s_lo, s_hi, d_lo, d_hi, t_lo, t_hi);
@@ -60,8 +67,7 @@ core::PlanningGoal band(const Scene& scene, double s_lo, double s_hi, double t_l
 
 /// Two lanes, a car stopped 30 m ahead in the ego's lane, a goal 200 m on in [10, 20] s.
 Scene stopped_car_scene() {
-  Scene scene;
-  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
+  Scene scene = straight_road(-1.75, 5.25);
   scene.obstacles = {{1, 30.0, 0.0, 0.0, 0.0}};
   scene.goal = band(scene, 200.0, 210.0, 10.0, 20.0);
   return scene;
@@ -122,8 +128,7 @@ TEST(Scenes, ObstacleStoppedInTheLaneOnATwoLaneRoadIsPassedOrStoppedFor) {
 }
 
 TEST(Scenes, ObstacleStoppedInTheOnlyLaneMakesTheEgoStopWithoutCollision) {
-  Scene scene;
-  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 1.75);
+  Scene scene = straight_road(-1.75, 1.75);
   scene.obstacles = {{1, 60.0, 0.0, 0.0, 0.0}};
   scene.goal = band(scene, 220.0, 230.0, 14.0, 22.0);
   SamplingPlanner planner;
@@ -167,8 +172,7 @@ class GoalScenes : public ::testing::TestWithParam<std::string> {
 INSTANTIATE_TEST_SUITE_P(Presets, GoalScenes, ::testing::Values("paper", "goal_directed"));
 
 TEST_P(GoalScenes, EmptyRoadReachesTheGoalInItsWindowAtALegalSpeed) {
-  Scene scene;
-  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
+  Scene scene = straight_road(-1.75, 5.25);
   scene.goal = band(scene, 150.0, 156.0, 8.0, 14.0);  // x in [130, 136]
   scene.goal.states[0].velocity = core::Interval{8.0, 16.0};
   const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 5.0), 300);
@@ -185,8 +189,7 @@ TEST_P(GoalScenes, EmptyRoadReachesTheGoalInItsWindowAtALegalSpeed) {
 TEST_P(GoalScenes, AGoalBesideThePathIsEnteredLaterally) {
   // Two lanes (y in [-1.75, 5.25]); the reference path runs along the right one (y = 0) and the
   // goal region covers only the left lane's centre, y in [2.8, 4.2], around x = 130.
-  Scene scene;
-  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
+  Scene scene = straight_road(-1.75, 5.25);
   scene.goal = band(scene, 147.0, 153.0, 8.0, 14.0, 2.8, 4.2);
   const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 12.0), 300);
   ASSERT_GE(g.reached_step, 0) << "goal not reached; final y " << g.run.executed.back().y;
@@ -201,8 +204,7 @@ TEST_P(GoalScenes, AGoalBesideThePathIsEnteredLaterally) {
 TEST_P(GoalScenes, SmallRectangleWithAnOrientationIntervalAndATwoStepWindow) {
   // A 3 m x 2 m rectangle 60 m ahead, heading within +-0.1 rad, reachable only at steps 100-101
   // (10.0-10.1 s): at the ego's 8 m/s it would be there at 7.5 s, so it must arrive slower.
-  Scene scene;
-  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 1.75);
+  Scene scene = straight_road(-1.75, 1.75);
   core::GoalState gs;
   gs.step_lo = 100;
   gs.step_hi = 101;
@@ -218,8 +220,7 @@ TEST_P(GoalScenes, SmallRectangleWithAnOrientationIntervalAndATwoStepWindow) {
 TEST_P(GoalScenes, ALaneletGoalOpeningTenSecondsLaterMakesTheEgoSlowAndHold) {
   // A 20 m stretch 40 m ahead, open only in [10, 11] s: the ego (10 m/s) must slow, hold in it
   // and still be inside when the window opens.
-  Scene scene;
-  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 1.75);
+  Scene scene = straight_road(-1.75, 1.75);
   scene.goal = band(scene, 60.0, 80.0, 10.0, 11.0);
   const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 10.0), 200);
   EXPECT_GE(g.reached_step, 100) << "final x " << g.run.executed.back().x;
@@ -227,8 +228,7 @@ TEST_P(GoalScenes, ALaneletGoalOpeningTenSecondsLaterMakesTheEgoSlowAndHold) {
 }
 
 TEST_P(GoalScenes, AGoalInTheAdjacentLaneFortyMetresAheadNeedsALaneChangeInTime) {
-  Scene scene;
-  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 5.25);
+  Scene scene = straight_road(-1.75, 5.25);
   scene.goal = band(scene, 60.0, 70.0, 0.0, 6.0, 1.75, 5.25);  // x in [40, 50], the left lane
   const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 10.0), 100);
   ASSERT_GE(g.reached_step, 0) << "final x " << g.run.executed.back().x << " y " << g.run.executed.back().y;
@@ -237,8 +237,7 @@ TEST_P(GoalScenes, AGoalInTheAdjacentLaneFortyMetresAheadNeedsALaneChangeInTime)
 
 TEST_P(GoalScenes, AStoppingGoalIsReachedAtStandstill) {
   // Velocity interval [0, 0.5] m/s inside a 10 m stretch 60 m ahead.
-  Scene scene;
-  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 1.75);
+  Scene scene = straight_road(-1.75, 1.75);
   scene.goal = band(scene, 80.0, 90.0, 0.0, 30.0);
   scene.goal.states[0].velocity = core::Interval{0.0, 0.5};
   const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 10.0), 300);
@@ -248,8 +247,7 @@ TEST_P(GoalScenes, AStoppingGoalIsReachedAtStandstill) {
 
 TEST_P(GoalScenes, OnlyTheSecondGoalStateIsReachable) {
   // Goal state 1: 200 m ahead within 2 s (out of reach); goal state 2: 80-90 m ahead in [6, 12] s.
-  Scene scene;
-  scene.drivable = testing::rectangle_area(-30.0, 400.0, -1.75, 1.75);
+  Scene scene = straight_road(-1.75, 1.75);
   const core::PlanningGoal first = band(scene, 220.0, 225.0, 1.0, 2.0);
   const core::PlanningGoal second = band(scene, 100.0, 110.0, 6.0, 12.0);
   scene.goal.states = {first.states[0], second.states[0]};
