@@ -2,6 +2,7 @@
 // worker processes, deterministic shards, a progress bar with ETA.
 #pragma once
 
+#include "uap_core/progress.hpp"  // the harness's progress bar (core::ProgressBar), used by callers too
 #include "uap_scenario/model.hpp"
 #include "uap_sim/methods.hpp"
 #include "uap_experiments/metrics.hpp"
