@@ -115,13 +115,13 @@ std::vector<fs::path> spread(const std::vector<fs::path>& all, int q) {
   return out;
 }
 
-std::string fmt(double v, const char* f = "%.3f") {
+std::string fmt(double v, const char* f) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
 }
 
-std::string paper_cell(double v, const char* f = "%.3f") { return v < 0.0 ? "–" : fmt(v, f); }
+std::string paper_cell(double v, const char* f) { return v < 0.0 ? "–" : fmt(v, f); }
 
 }  // namespace detail
 
