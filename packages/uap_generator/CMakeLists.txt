@@ -12,7 +12,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 uap_add_library(uap_generator
-  SOURCES src/road.cpp src/traffic.cpp src/generator.cpp src/solution.cpp
+  SOURCES src/road.cpp src/traffic.cpp src/traffic_state.cpp src/idm_mobil.cpp src/junction.cpp
+    src/rare_behaviours.cpp src/traffic_placement.cpp src/generator.cpp src/solution.cpp
   PUBLIC uap_scenario::uap_scenario uap_core::uap_core
   PRIVATE pugixml::pugixml yaml-cpp nlohmann_json::nlohmann_json)
 uap_install_package(TARGETS uap_generator

@@ -1,5 +1,5 @@
-// Internals of the scenario generator shared by road.cpp, traffic.cpp and generator.cpp: a portable
-// RNG, polylines with arc length, road descriptions, traffic tracks, and the validation checks.
+// Internals of the scenario generator shared by road.cpp, the traffic files and generator.cpp: a
+// portable RNG, polylines with arc length, road descriptions, traffic tracks, and the validation checks.
 #pragma once
 
 #include "uap_core/geometry.hpp"

@@ -1,0 +1,141 @@
+// Junction traffic: route following, connector reservations, one junction step.
+#include "junction.hpp"
+
+#include "rare_behaviours.hpp"
+
+#include <algorithm>
+#include <utility>
+
+namespace uap::generator::gen {
+
+Where where_on(const Route& r, double s) {
+  for (std::size_t i = r.lanelets.size(); i-- > 0;) {
+    if (s >= r.start[i] || i == 0) return {r.lanelets[i], s - r.start[i]};
+  }
+  return {};
+}
+
+double route_limit(const Junction& junction, const Veh& v) {
+  const auto& lim = junction.routes[static_cast<std::size_t>(v.route)].speed_limit;
+  const auto i = static_cast<std::size_t>(std::clamp(v.s, 0.0, static_cast<double>(lim.size() - 1)));
+  return lim[i];
+}
+
+JunctionTraffic::JunctionTraffic(TrafficState& st) : st_(st), road_(st.road), c_(st.c), veh_(st.veh) {}
+
+Leader JunctionTraffic::junction_leader(int self) const {
+  const Veh& me = veh_[static_cast<std::size_t>(self)];
+  const Route& rm = road_.junction.routes[static_cast<std::size_t>(me.route)];
+  Leader L;
+  for (std::size_t j = 0; j < veh_.size(); ++j) {
+    const Veh& o = veh_[j];
+    if (static_cast<int>(j) == self || !o.alive) continue;
+    const Route& ro = road_.junction.routes[static_cast<std::size_t>(o.route)];
+    for (const double off : {0.0, -0.5 * o.len}) {
+      const Where w = where_on(ro, o.s + off);
+      for (std::size_t i = 0; i < rm.lanelets.size(); ++i) {
+        if (rm.lanelets[i] != w.lanelet) continue;
+        const double pos = rm.start[i] + w.local;
+        if (pos < me.s || (pos == me.s && static_cast<int>(j) < self)) continue;
+        const double gap = pos - me.s - 0.5 * me.len - (off == 0.0 ? 0.5 * o.len : 0.0);
+        if (gap < L.gap) L = {true, gap, o.v, static_cast<int>(j)};
+      }
+    }
+  }
+  return L;
+}
+
+bool JunctionTraffic::can_acquire(int connector) const {
+  const auto it = road_.junction.conflicts.find(connector);
+  if (it == road_.junction.conflicts.end()) return true;
+  for (const int other : it->second) {
+    const auto h = holders_.find(other);
+    if (h != holders_.end() && !h->second.empty()) return false;
+  }
+  return true;
+}
+
+bool JunctionTraffic::conflicts_with_any(int connector, const std::vector<int>& others) const {
+  const auto it = road_.junction.conflicts.find(connector);
+  if (it == road_.junction.conflicts.end()) return false;
+  for (const int o : others) {
+    if (std::find(it->second.begin(), it->second.end(), o) != it->second.end()) return true;
+  }
+  return false;
+}
+
+void JunctionTraffic::step(int k) {
+  // Requests, closest to its stop line first; only the first vehicle of a lane may ask.
+  std::vector<std::pair<double, int>> order;
+  for (std::size_t i = 0; i < veh_.size(); ++i) {
+    const Veh& v = veh_[i];
+    const Route& r = road_.junction.routes[static_cast<std::size_t>(v.route)];
+    if (!v.alive || v.holds || r.connector < 0 || v.s + 0.5 * v.len > r.stop_s + 0.05) continue;
+    const double dist = r.stop_s - (v.s + 0.5 * v.len);
+    // The witness asks first: its scenario's goal lies past the junction (see generate_scenario).
+    if (dist < c_.junction_request_distance_m) order.emplace_back(v.witness ? dist - 1e6 : dist, static_cast<int>(i));
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<int> waiting;  // connectors of the vehicles at their stop lines that could not go
+  for (const auto& [key, i] : order) {
+    Veh& v = veh_[static_cast<std::size_t>(i)];
+    const Route& r = road_.junction.routes[static_cast<std::size_t>(v.route)];
+    const double dist = v.witness ? key + 1e6 : key;
+    const Leader L = junction_leader(i);
+    if (L.found && L.gap < dist + 0.5) {
+      // Someone is between this vehicle and the stop line: not first in the lane.
+      const Veh& o = veh_[static_cast<std::size_t>(L.idx)];
+      const Route& ro = road_.junction.routes[static_cast<std::size_t>(o.route)];
+      if (!(o.holds || o.s - 0.5 * o.len > ro.stop_s)) continue;
+    }
+    // Fairness: a vehicle waiting at its stop line reserves its connector, so a stream on a
+    // conflicting connector cannot starve it (followers that can still stop comfortably wait).
+    const bool can_stop = dist > v.v * v.v / (2.0 * c_.idm_comfort_decel_mps2) + 1.0;
+    const bool blocked_by_waiting = can_stop && conflicts_with_any(r.connector, waiting);
+    if (!blocked_by_waiting && can_acquire(r.connector)) {
+      v.holds = true;
+      holders_[r.connector].insert(i);
+    } else if (dist < 3.0) {
+      waiting.push_back(r.connector);
+    }
+  }
+  for (std::size_t i = 0; i < veh_.size(); ++i) {
+    Veh& v = veh_[i];
+    if (!v.alive) continue;
+    const Route& r = road_.junction.routes[static_cast<std::size_t>(v.route)];
+    double acc = 0.0;
+    if (!rare_accel(st_, v, k, acc)) {
+      const double v0 = std::min(v.v0, route_limit(road_.junction, v));
+      const Leader L = junction_leader(static_cast<int>(i));
+      acc = idm_accel(v.idm, v.v, v0, L.gap, v.v - L.v, L.found);
+      if (r.connector >= 0 && !v.holds && v.s + 0.5 * v.len <= r.stop_s + 0.05) {
+        const double gap = r.stop_s - (v.s + 0.5 * v.len) - 0.5;
+        acc = std::min(acc, idm_accel(v.idm, v.v, v0, gap, v.v, true));
+      }
+      const double sg = stop_and_go_gap(st_, v, k);
+      if (sg < 1e8) acc = std::min(acc, idm_accel(v.idm, v.v, v0, sg, v.v, true));
+      acc = std::clamp(acc, -c_.max_brake_mps2, v.idm.a);
+      if (!v.witness) acc += st_.noise();
+      acc = std::clamp(acc, -c_.max_brake_mps2, 3.0);
+    }
+    v.a_next = acc;
+  }
+  for (std::size_t i = 0; i < veh_.size(); ++i) {
+    Veh& v = veh_[i];
+    if (!v.alive) continue;
+    const Route& r = road_.junction.routes[static_cast<std::size_t>(v.route)];
+    st_.integrate(v, 1.0);
+    st_.speed_episode(v);
+    if (v.holds && v.s - 0.5 * v.len > r.clear_s + 0.5) {
+      v.holds = false;
+      holders_[r.connector].erase(static_cast<int>(i));
+    }
+    if (v.s + 0.5 * v.len > r.path.length() - 0.5) {
+      v.alive = false;
+      if (v.holds) holders_[r.connector].erase(static_cast<int>(i));
+      v.holds = false;
+    }
+  }
+}
+
+}  // namespace uap::generator::gen

@@ -1,0 +1,44 @@
+// Traffic at intersections and T-junctions: vehicles follow their routes with IDM, and a connector
+// is reserved before it is entered (conflict matrix, first come first served; a vehicle waiting at
+// its stop line reserves its connector so a conflicting stream cannot starve it; the witness asks
+// first).
+#pragma once
+
+#include "traffic_state.hpp"
+
+#include <map>
+#include <set>
+#include <vector>
+
+namespace uap::generator::gen {
+
+/// A point of a route: the lanelet it lies on and its arc length there.
+struct Where {
+  int lanelet = -1;
+  double local = 0.0;
+};
+Where where_on(const Route& r, double s);
+
+/// The speed limit of `v`'s route where `v` is.
+double route_limit(const Junction& junction, const Veh& v);
+
+class JunctionTraffic {
+ public:
+  explicit JunctionTraffic(TrafficState& st);
+
+  /// One step: connector requests, accelerations, integration, releases, leaving the road.
+  void step(int k);
+
+ private:
+  TrafficState& st_;
+  const Road& road_;
+  const GeneratorConfig& c_;
+  std::vector<Veh>& veh_;
+  std::map<int, std::set<int>> holders_;  // connector -> vehicle indices
+
+  [[nodiscard]] Leader junction_leader(int self) const;
+  [[nodiscard]] bool can_acquire(int connector) const;
+  [[nodiscard]] bool conflicts_with_any(int connector, const std::vector<int>& others) const;
+};
+
+}  // namespace uap::generator::gen

@@ -1,0 +1,247 @@
+// Where the traffic comes from: the witness, the initial traffic, the inflow.
+#include "traffic_placement.hpp"
+
+#include "junction.hpp"
+
+#include <algorithm>
+
+namespace uap::generator::gen {
+namespace {
+
+VehicleClass random_car(Rng& rng) {
+  // The CommonRoad vehicle types' sizes, and a spread of other passenger cars.
+  switch (rng.integer(0, 5)) {
+    case 0: return {core::ObstacleType::car, 4.298, 1.674};
+    case 1: return {core::ObstacleType::car, 4.508, 1.610};
+    case 2: return {core::ObstacleType::car, 4.569, 1.844};
+    default: return {core::ObstacleType::car, rng.uniform(3.9, 5.1), rng.uniform(1.65, 1.95)};
+  }
+}
+
+}  // namespace
+
+TrafficPlacement::TrafficPlacement(TrafficState& st, const ParallelTraffic& parallel)
+    : st_(st), parallel_(parallel), road_(st.road), c_(st.c), rng_(st.rng), veh_(st.veh) {}
+
+// ------------------------------------------------------------ parallel roads
+Veh TrafficPlacement::parallel_vehicle(int lane, double s, bool truck, bool witness) {
+  Veh v;
+  v.witness = witness;
+  v.lane = lane;
+  v.s = s;
+  v.idm = st_.random_idm(truck);
+  v.v0 = truck ? rng_.uniform(22.0, 25.0) : rng_.uniform(c_.highway_speed_min_mps, c_.highway_speed_max_mps);
+  if (lane == -1) v.v0 = std::min(v.v0, rng_.uniform(18.0, 26.0));
+  if (rng_.chance(c_.lane_choice_probability) && road_.parallel.lanes > 1) {
+    v.desired_lane = rng_.integer(0, road_.parallel.lanes - 1);
+  }
+  return v;
+}
+
+VehicleClass TrafficPlacement::parallel_class(int lane) {
+  if (lane >= 0 && lane <= 1 && rng_.chance(c_.truck_share)) {
+    return {core::ObstacleType::truck, rng_.uniform(9.0, 16.5), rng_.uniform(2.4, 2.55)};
+  }
+  return random_car(rng_);
+}
+
+void TrafficPlacement::place_parallel_traffic() {
+  const ParallelRoad& r = road_.parallel;
+  const Veh& w = veh_[0];
+  for (int lane = r.merge ? -1 : 0; lane < r.lanes; ++lane) {
+    const double start = r.lane_start(lane) + 5.0;
+    double s = r.lane_end(lane) - (lane == -1 ? 60.0 : rng_.uniform(20.0, 60.0));
+    double lead_v = 1e9;
+    double lead_rear = 1e9;
+    const double mean_gap = 1000.0 / c_.highway_density_veh_per_km;
+    while (s > start) {
+      const VehicleClass cls = parallel_class(lane);
+      const bool truck = cls.type == core::ObstacleType::truck;
+      Veh v = parallel_vehicle(lane, s, truck, false);
+      v.v = std::min(v.v0 * rng_.uniform(0.85, 1.0), lead_v);
+      if (lane == -1) v.v = std::min(v.v, 18.0);
+      const double front = s + 0.5 * cls.len;
+      const bool clear_of_leader = lead_rear - front >= v.v * v.idm.T + v.idm.s0 + 2.0;
+      const bool clear_of_witness = w.lane != lane || std::abs(s - w.s) > 0.5 * (cls.len + w.len) + w.v * 1.8 + 8.0;
+      if (clear_of_leader && clear_of_witness && s - 0.5 * cls.len > r.lane_start(lane) + 1.0) {
+        // Behind the witness a follower must not start faster than it.
+        if (w.lane == lane && s < w.s) v.v = std::min(v.v, w.v);
+        st_.add_vehicle(v, cls, 0);
+        lead_v = v.v;
+        lead_rear = s - 0.5 * cls.len;
+      } else if (w.lane == lane && s < w.s && lead_rear > w.s) {
+        lead_v = std::min(lead_v, w.v);
+        lead_rear = std::min(lead_rear, w.s - 0.5 * w.len);
+      }
+      s -= std::max(cls.len + 12.0, mean_gap * (0.4 + 1.2 * rng_.uniform()));
+      if (w.lane == lane && s < w.s && lead_rear > w.s - 0.5 * w.len) {
+        lead_v = std::min(lead_v, w.v);
+        lead_rear = w.s - 0.5 * w.len;
+      }
+    }
+  }
+}
+
+// ------------------------------------------------------------ junctions
+int TrafficPlacement::pick_route(int arm) {
+  const auto& J = road_.junction;
+  std::vector<int> cands;
+  std::vector<double> weights;
+  for (std::size_t i = 0; i < J.routes.size(); ++i) {
+    if (J.arm[i] != arm || J.turn[i] == 2) continue;
+    cands.push_back(static_cast<int>(i));
+    weights.push_back(J.turn[i] == 1 ? c_.turn_left_probability
+                                     : (J.turn[i] == -1 ? c_.turn_right_probability
+                                                        : 1.0 - c_.turn_left_probability - c_.turn_right_probability));
+  }
+  double total = 0;
+  for (const double w : weights) total += std::max(w, 0.0);
+  double u = rng_.uniform() * total;
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    u -= std::max(weights[i], 0.0);
+    if (u <= 0) return cands[i];
+  }
+  return cands.empty() ? -1 : cands.back();
+}
+
+Veh TrafficPlacement::junction_vehicle(int route, double s, bool witness) {
+  Veh v;
+  v.witness = witness;
+  v.route = route;
+  v.s = s;
+  v.idm = st_.random_idm(false);
+  v.v0 = rng_.uniform(c_.urban_speed_min_mps, c_.urban_speed_max_mps);
+  return v;
+}
+
+void TrafficPlacement::place_junction_traffic() {
+  const auto& J = road_.junction;
+  const Veh& w = veh_[0];
+  const Route& wr = J.routes[static_cast<std::size_t>(w.route)];
+  const double mean_gap = 1000.0 / c_.urban_density_veh_per_km;
+  for (std::size_t arm = 0; arm < J.incoming.size(); ++arm) {
+    // Incoming: from near the stop line back to the arm's start.
+    const int proto = pick_route(static_cast<int>(arm));
+    if (proto < 0) continue;
+    const double stop = J.routes[static_cast<std::size_t>(proto)].stop_s;
+    double s = stop - rng_.uniform(6.0, 30.0);
+    double lead_rear = 1e9, lead_v = 1e9;
+    const bool witness_arm = J.arm[static_cast<std::size_t>(w.route)] == static_cast<int>(arm);
+    while (s > 4.0) {
+      const VehicleClass cls = random_car(rng_);
+      const int route = pick_route(static_cast<int>(arm));
+      Veh v = junction_vehicle(route, s, false);
+      const double dist = stop - (s + 0.5 * cls.len);
+      v.v = std::min({v.v0 * rng_.uniform(0.7, 0.95), lead_v, std::sqrt(2.0 * 1.5 * std::max(0.0, dist - 2.0))});
+      const bool clear_w = !witness_arm || std::abs(s - w.s) > 0.5 * (cls.len + w.len) + 1.5 * w.v + 8.0;
+      const bool ahead_of_w_ok = !witness_arm || s < w.s || true;
+      (void)ahead_of_w_ok;
+      if (lead_rear - (s + 0.5 * cls.len) >= v.v * v.idm.T + v.idm.s0 + 2.0 && clear_w && s - 0.5 * cls.len > 1.0) {
+        if (witness_arm && s < w.s) v.v = std::min(v.v, w.v);
+        st_.add_vehicle(v, cls, 0);
+        lead_rear = s - 0.5 * cls.len;
+        lead_v = v.v;
+      }
+      if (witness_arm && s < w.s && lead_rear > w.s - 0.5 * w.len) {
+        lead_rear = w.s - 0.5 * w.len;
+        lead_v = std::min(lead_v, w.v);
+      }
+      s -= std::max(cls.len + 10.0, mean_gap * (0.4 + 1.2 * rng_.uniform()));
+    }
+    // Outgoing: vehicles driving away.
+    int out_route = -1;
+    for (std::size_t i = 0; i < J.routes.size(); ++i) {
+      if (J.turn[i] == 2 && J.arm[i] == static_cast<int>(arm)) out_route = static_cast<int>(i);
+    }
+    const double len = J.routes[static_cast<std::size_t>(out_route)].path.length();
+    double so = len - rng_.uniform(15.0, 40.0);
+    double lr = 1e9;
+    while (so > 8.0) {
+      const VehicleClass cls = random_car(rng_);
+      Veh v = junction_vehicle(out_route, so, false);
+      v.v = v.v0 * rng_.uniform(0.8, 1.0);
+      if (lr - (so + 0.5 * cls.len) > v.v * v.idm.T + v.idm.s0 + 2.0) {
+        st_.add_vehicle(v, cls, 0);
+        lr = so - 0.5 * cls.len;
+      }
+      so -= std::max(cls.len + 10.0, mean_gap * (0.5 + 1.5 * rng_.uniform()));
+    }
+    (void)wr;
+  }
+}
+
+// ------------------------------------------------------------ witness and inflow
+void TrafficPlacement::place_witness() {
+  const VehicleClass ego{core::ObstacleType::car, 4.508, 1.610};  // BMW 320i, the ego of the loop
+  if (road_.is_junction) {
+    const auto& J = road_.junction;
+    const int arm = rng_.integer(0, static_cast<int>(J.incoming.size()) - 1);
+    const int route = pick_route(arm);
+    if (route < 0) return;
+    const Route& r = J.routes[static_cast<std::size_t>(route)];
+    Veh v = junction_vehicle(route, r.stop_s - rng_.uniform(25.0, 50.0), true);
+    v.v = std::min(v.v0, route_limit(J, v)) * rng_.uniform(0.8, 1.0);
+    st_.out.witness = static_cast<int>(st_.out.tracks.size());
+    st_.add_vehicle(v, ego, 0);
+    return;
+  }
+  const ParallelRoad& r = road_.parallel;
+  int lane = rng_.integer(0, r.lanes - 1);
+  double s = rng_.uniform(25.0, 70.0);
+  if (r.merge && rng_.chance(0.5)) {
+    lane = -1;
+    s = r.s_ramp + rng_.uniform(8.0, 30.0);
+  }
+  Veh v = parallel_vehicle(lane, s, false, true);
+  v.v = v.v0 * rng_.uniform(0.85, 1.0);
+  if (lane == -1) v.v = std::min(v.v, 18.0);
+  st_.out.witness = static_cast<int>(st_.out.tracks.size());
+  st_.add_vehicle(v, ego, 0);
+}
+
+void TrafficPlacement::spawn(int k) {
+  if (k > st_.steps - 10) return;
+  if (road_.is_junction) {
+    const auto& J = road_.junction;
+    for (std::size_t arm = 0; arm < J.incoming.size(); ++arm) {
+      if (!rng_.chance(c_.inflow_veh_per_s * kDt)) continue;
+      const VehicleClass cls = random_car(rng_);
+      const int route = pick_route(static_cast<int>(arm));
+      if (route < 0) continue;
+      Veh v = junction_vehicle(route, 0.5 * cls.len + 0.6, false);
+      v.v = v.v0 * rng_.uniform(0.8, 1.0);
+      // Gap to the last vehicle on this arm's incoming lane.
+      double gap = 1e9, lv = 1e9;
+      for (const auto& o : veh_) {
+        if (!o.alive) continue;
+        const Where w = where_on(J.routes[static_cast<std::size_t>(o.route)], o.s - 0.5 * o.len);
+        if (w.lanelet != J.incoming[arm]) continue;
+        const double g = w.local - (v.s + 0.5 * cls.len);
+        if (g < gap) {
+          gap = g;
+          lv = o.v;
+        }
+      }
+      v.v = std::min(v.v, lv);
+      if (gap < v.v * v.idm.T + v.idm.s0 + 6.0) continue;
+      st_.add_vehicle(v, cls, k);
+    }
+    return;
+  }
+  const ParallelRoad& r = road_.parallel;
+  for (int lane = r.merge ? -1 : 0; lane < r.lanes; ++lane) {
+    if (!rng_.chance(c_.inflow_veh_per_s * kDt)) continue;
+    const VehicleClass cls = parallel_class(lane);
+    Veh v = parallel_vehicle(lane, r.lane_start(lane) + 0.5 * cls.len + 0.6, cls.type == core::ObstacleType::truck, false);
+    v.v = v.v0 * rng_.uniform(0.85, 1.0);
+    if (lane == -1) v.v = std::min(v.v, 18.0);
+    const Leader L = parallel_.leader_in(lane, v, -1);
+    if (L.found) {
+      v.v = std::min(v.v, L.v);
+      if (L.gap < v.v * v.idm.T + v.idm.s0 + 6.0) continue;
+    }
+    st_.add_vehicle(v, cls, k);
+  }
+}
+
+}  // namespace uap::generator::gen
