@@ -47,7 +47,7 @@ VehicleClass TrafficPlacement::parallel_class(int lane) {
 
 void TrafficPlacement::place_parallel_traffic() {
   const ParallelRoad& r = road_.parallel;
-  const Veh& w = veh_[0];
+  const Veh w = veh_[0];  // a copy: add_vehicle() below may reallocate veh_
   for (int lane = r.merge ? -1 : 0; lane < r.lanes; ++lane) {
     const double start = r.lane_start(lane) + 5.0;
     double s = r.lane_end(lane) - (lane == -1 ? 60.0 : rng_.uniform(20.0, 60.0));
@@ -116,7 +116,7 @@ Veh TrafficPlacement::junction_vehicle(int route, double s, bool witness) {
 
 void TrafficPlacement::place_junction_traffic() {
   const auto& J = road_.junction;
-  const Veh& w = veh_[0];
+  const Veh w = veh_[0];  // a copy: add_vehicle() below may reallocate veh_
   const Route& wr = J.routes[static_cast<std::size_t>(w.route)];
   const double mean_gap = 1000.0 / c_.urban_density_veh_per_km;
   for (std::size_t arm = 0; arm < J.incoming.size(); ++arm) {
