@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -59,35 +60,33 @@ struct PairSet {
   }
 };
 
-void BM_CollisionProbability_OneStepOneGaussian(benchmark::State& state) {
+/// Times `probability(pairs, i)` over the 256 pairs in turn.
+template <class Probability>
+void over_pairs(benchmark::State& state, Probability probability) {
   const PairSet pairs;
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(risk::collision_probability(pairs.ego[i], pairs.obs[i]));
+    benchmark::DoNotOptimize(probability(pairs, i));
     i = (i + 1) & 255;
   }
+}
+
+void BM_CollisionProbability_OneStepOneGaussian(benchmark::State& state) {
+  over_pairs(state, [](const PairSet& p, std::size_t i) { return risk::collision_probability(p.ego[i], p.obs[i]); });
 }
 BENCHMARK(BM_CollisionProbability_OneStepOneGaussian);
 
 void BM_CollisionProbabilityBound_OneStepOneGaussian(benchmark::State& state) {
   // The screening bound total() computes for every pair within the cut-off.
-  const PairSet pairs;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(risk::collision_probability_bound(pairs.ego[i], pairs.obs[i]));
-    i = (i + 1) & 255;
-  }
+  over_pairs(state,
+             [](const PairSet& p, std::size_t i) { return risk::collision_probability_bound(p.ego[i], p.obs[i]); });
 }
 BENCHMARK(BM_CollisionProbabilityBound_OneStepOneGaussian);
 
 void BM_CollisionProbability_Literal3x3(benchmark::State& state) {
-  const PairSet pairs;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        risk::collision_probability_reference(pairs.ego_boxes[i], pairs.centers[i], pairs.yaws[i], 4.5, pairs.covs[i]));
-    i = (i + 1) & 255;
-  }
+  over_pairs(state, [](const PairSet& p, std::size_t i) {
+    return risk::collision_probability_reference(p.ego_boxes[i], p.centers[i], p.yaws[i], 4.5, p.covs[i]);
+  });
 }
 BENCHMARK(BM_CollisionProbability_Literal3x3);
 
@@ -181,34 +180,37 @@ std::vector<Trajectory> candidates() {
   return out;
 }
 
+/// The headline's scene, its candidates and the comprehensive wR / avgR model (not prepared).
+struct Headline {
+  PredictionSet scene = headline_scene();
+  std::vector<Trajectory> cands = candidates();
+  std::unique_ptr<risk::UncertaintyRiskModel> model;
+  explicit Headline(const risk::RiskParameters& params = {})
+      : model(risk::make_risk_model("comprehensive_wR_avgR", params)) {}
+};
+
 void BM_Comprehensive_241Candidates(benchmark::State& state) {
-  const PredictionSet p = headline_scene();
-  const std::vector<Trajectory> cands = candidates();
   risk::RiskParameters params;
   params.tail_sigma = static_cast<double>(state.range(0));  // the argument: tail_sigma
-  auto model = risk::make_risk_model("comprehensive_wR_avgR", params);
-  model->prepare(p, core::VehicleParameters{});
-  auto ws = model->make_workspace();
-  const core::VehicleParameters ego;
+  const Headline h(params);
+  h.model->prepare(h.scene, core::VehicleParameters{});
+  auto ws = h.model->make_workspace();
   double sum = 0.0;
   for (auto _ : state) {
-    for (const auto& c : cands) sum += model->total(c, *ws);
+    for (const auto& c : h.cands) sum += h.model->total(c, *ws);
   }
   benchmark::DoNotOptimize(sum);
-  state.counters["candidates"] = static_cast<double>(cands.size());
+  state.counters["candidates"] = static_cast<double>(h.cands.size());
 }
 BENCHMARK(BM_Comprehensive_241Candidates)->Arg(8)->Arg(6)->Unit(benchmark::kMillisecond);
 
 void BM_Comprehensive_PrepareAnd241Candidates(benchmark::State& state) {
-  const PredictionSet p = headline_scene();
-  const std::vector<Trajectory> cands = candidates();
-  auto model = risk::make_risk_model("comprehensive_wR_avgR");
-  auto ws = model->make_workspace();
-  const core::VehicleParameters ego;
+  const Headline h;
+  auto ws = h.model->make_workspace();
   double sum = 0.0;
   for (auto _ : state) {
-    model->prepare(p, core::VehicleParameters{});
-    for (const auto& c : cands) sum += model->total(c, *ws);
+    h.model->prepare(h.scene, core::VehicleParameters{});
+    for (const auto& c : h.cands) sum += h.model->total(c, *ws);
   }
   benchmark::DoNotOptimize(sum);
 }
@@ -216,28 +218,23 @@ BENCHMARK(BM_Comprehensive_PrepareAnd241Candidates)->Unit(benchmark::kMillisecon
 
 void BM_Comprehensive_Interface241Candidates(benchmark::State& state) {
   // Through core::RiskModel::evaluate: cache check by value + the full RiskResult per candidate.
-  const PredictionSet p = headline_scene();
-  const std::vector<Trajectory> cands = candidates();
-  auto model = risk::make_risk_model("comprehensive_wR_avgR");
-  const core::RiskModel& iface = *model;
+  const Headline h;
+  const core::RiskModel& iface = *h.model;
   const core::VehicleParameters ego;
   double sum = 0.0;
   for (auto _ : state) {
-    for (const auto& c : cands) sum += iface.evaluate(c, ego, p).total;
+    for (const auto& c : h.cands) sum += iface.evaluate(c, ego, h.scene).total;
   }
   benchmark::DoNotOptimize(sum);
 }
 BENCHMARK(BM_Comprehensive_Interface241Candidates)->Unit(benchmark::kMillisecond);
 
 void BM_LayeredCheck_241Candidates(benchmark::State& state) {
-  const PredictionSet p = headline_scene();
-  const std::vector<Trajectory> cands = candidates();
-  auto model = risk::make_risk_model("comprehensive_wR_avgR");
-  model->prepare(p, core::VehicleParameters{});
-  const core::VehicleParameters ego;
+  const Headline h;
+  h.model->prepare(h.scene, core::VehicleParameters{});
   int passed = 0;
   for (auto _ : state) {
-    for (const auto& c : cands) passed += model->check(c).result.pass ? 1 : 0;
+    for (const auto& c : h.cands) passed += h.model->check(c).result.pass ? 1 : 0;
   }
   benchmark::DoNotOptimize(passed);
 }

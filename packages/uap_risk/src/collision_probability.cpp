@@ -24,17 +24,38 @@ struct FrameCovariance {
   double rho = 0.0;
 };
 
-FrameCovariance rotate_covariance(double c, double s, double sxx, double sxy, double syy, double floor_m) {
+/// The covariance (sxx, sxy, syy) in a frame of heading (c, s): its entries, not floored.
+struct RotatedCovariance {
+  double s11, s22, s12;
+};
+
+RotatedCovariance rotated_covariance(double c, double s, double sxx, double sxy, double syy) {
   const double cs = c * s;
-  const double s11 = c * c * sxx + 2.0 * cs * sxy + s * s * syy;
-  const double s22 = s * s * sxx - 2.0 * cs * sxy + c * c * syy;
-  const double s12 = cs * (syy - sxx) + (c * c - s * s) * sxy;
+  return {c * c * sxx + 2.0 * cs * sxy + s * s * syy, s * s * sxx - 2.0 * cs * sxy + c * c * syy,
+          cs * (syy - sxx) + (c * c - s * s) * sxy};
+}
+
+FrameCovariance rotate_covariance(double c, double s, double sxx, double sxy, double syy, double floor_m) {
+  const RotatedCovariance r = rotated_covariance(c, s, sxx, sxy, syy);
   const double floor2 = floor_m * floor_m;
   FrameCovariance f;
-  f.s1 = std::sqrt(std::max(s11, floor2));
-  f.s2 = std::sqrt(std::max(s22, floor2));
-  f.rho = std::clamp(s12 / (f.s1 * f.s2), -1.0, 1.0);
+  f.s1 = std::sqrt(std::max(r.s11, floor2));
+  f.s2 = std::sqrt(std::max(r.s22, floor2));
+  f.rho = std::clamp(r.s12 / (f.s1 * f.s2), -1.0, 1.0);
   return f;
+}
+
+/// An obstacle Gaussian in the ego frame: its centre mean (u1, u2) and front offset (f1, f2).
+struct EgoFrameGaussian {
+  double u1, u2, f1, f2;
+};
+
+EgoFrameGaussian in_ego_frame(const EgoBox& ego, const ObstacleGaussian& g) {
+  const double c = ego.c;
+  const double s = ego.s;
+  const double dx = g.mx - ego.cx;
+  const double dy = g.my - ego.cy;
+  return {c * dx + s * dy, -s * dx + c * dy, c * g.fx + s * g.fy, -s * g.fx + c * g.fy};
 }
 
 /// Standardised bound, clipped to +-infinity beyond the tail clip.
@@ -123,22 +144,15 @@ namespace detail {
 
 int bound_arguments(const EgoBox& ego, const ObstacleGaussian& g, double sigma_floor_m, double tail_sigma,
                     double* z) {
-  const double c = ego.c;
-  const double s = ego.s;
   // The covariance in the ego frame, floored and clamped as rotate_covariance() does (its
   // standard deviations and correlation), without square roots.
-  const double cs = c * s;
+  const RotatedCovariance r = rotated_covariance(ego.c, ego.s, g.sxx, g.sxy, g.syy);
   const double floor2 = sigma_floor_m * sigma_floor_m;
-  const double v11 = std::max(c * c * g.sxx + 2.0 * cs * g.sxy + s * s * g.syy, floor2);
-  const double v22 = std::max(s * s * g.sxx - 2.0 * cs * g.sxy + c * c * g.syy, floor2);
-  double v12 = cs * (g.syy - g.sxx) + (c * c - s * s) * g.sxy;
+  const double v11 = std::max(r.s11, floor2);
+  const double v22 = std::max(r.s22, floor2);
+  double v12 = r.s12;
   if (v12 * v12 > v11 * v22) v12 = std::copysign(std::sqrt(v11 * v22), v12);
-  const double dx = g.mx - ego.cx;
-  const double dy = g.my - ego.cy;
-  const double u1 = c * dx + s * dy;
-  const double u2 = -s * dx + c * dy;
-  const double f1 = c * g.fx + s * g.fy;
-  const double f2 = -s * g.fx + c * g.fy;
+  const auto [u1, u2, f1, f2] = in_ego_frame(ego, g);
   // The precision matrix of the floored covariance is [[v22, -v12], [-v12, v11]] / det; one
   // division gives 1/v11, 1/v22 and 1/det. A (near-)singular covariance (|rho| ~ 1 after the
   // clamp) keeps only the axis distances, which stay valid bounds.
@@ -200,15 +214,8 @@ double collision_probability_bound(const EgoBox& ego, const ObstacleGaussian& g,
 }
 
 double collision_probability(const EgoBox& ego, const ObstacleGaussian& g, double sigma_floor_m, double tail_sigma) {
-  const double c = ego.c;
-  const double s = ego.s;
-  const FrameCovariance f = rotate_covariance(c, s, g.sxx, g.sxy, g.syy, sigma_floor_m);
-  const double dx = g.mx - ego.cx;
-  const double dy = g.my - ego.cy;
-  const double u1 = c * dx + s * dy;
-  const double u2 = -s * dx + c * dy;
-  const double f1 = c * g.fx + s * g.fy;
-  const double f2 = -s * g.fx + c * g.fy;
+  const FrameCovariance f = rotate_covariance(ego.c, ego.s, g.sxx, g.sxy, g.syy, sigma_floor_m);
+  const auto [u1, u2, f1, f2] = in_ego_frame(ego, g);
   std::array<Bounds, 3> bounds{};
   int live = 0;
   for (int j = -1; j <= 1; ++j) {

@@ -1,11 +1,11 @@
 // Logistic injury models and the harm of one collision (REFERENCE_FACTS "Harm").
 #include "uap_risk/harm.hpp"
 
+#include "name_table.hpp"
+
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numbers>
-#include <utility>
 
 namespace uap::risk {
 
@@ -21,12 +21,12 @@ double wrap(double a) {
   return a - kPi;
 }
 
-constexpr std::array<std::pair<HarmModel, std::string_view>, 3> kModels{{
+constexpr detail::NameTable<HarmModel, 3> kModels{{
     {HarmModel::reduced_symmetric, "reduced_symmetric"},
     {HarmModel::reduced_asymmetric, "reduced_asymmetric"},
     {HarmModel::ignore_angle, "ignore_angle"},
 }};
-constexpr std::array<std::pair<HarmCombination, std::string_view>, 4> kCombinations{{
+constexpr detail::NameTable<HarmCombination, 4> kCombinations{{
     {HarmCombination::sum, "sum"},
     {HarmCombination::max, "max"},
     {HarmCombination::ego, "ego"},
@@ -35,30 +35,10 @@ constexpr std::array<std::pair<HarmCombination, std::string_view>, 4> kCombinati
 
 }  // namespace
 
-std::string_view to_string(HarmModel m) {
-  for (const auto& [v, n] : kModels) {
-    if (v == m) return n;
-  }
-  return "unknown";
-}
-std::optional<HarmModel> parse_harm_model(std::string_view s) {
-  for (const auto& [v, n] : kModels) {
-    if (n == s) return v;
-  }
-  return std::nullopt;
-}
-std::string_view to_string(HarmCombination c) {
-  for (const auto& [v, n] : kCombinations) {
-    if (v == c) return n;
-  }
-  return "unknown";
-}
-std::optional<HarmCombination> parse_harm_combination(std::string_view s) {
-  for (const auto& [v, n] : kCombinations) {
-    if (n == s) return v;
-  }
-  return std::nullopt;
-}
+std::string_view to_string(HarmModel m) { return detail::name_in(kModels, m); }
+std::optional<HarmModel> parse_harm_model(std::string_view s) { return detail::value_in(kModels, s); }
+std::string_view to_string(HarmCombination c) { return detail::name_in(kCombinations, c); }
+std::optional<HarmCombination> parse_harm_combination(std::string_view s) { return detail::value_in(kCombinations, s); }
 
 ImpactArea impact_area(double angle_rad) {
   const double a = wrap(angle_rad);

@@ -1,21 +1,21 @@
 // YAML loading and validation of RiskParameters.
 #include "uap_risk/parameters.hpp"
 
+#include "name_table.hpp"
+
 #include <yaml-cpp/yaml.h>
 
-#include <array>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
-#include <utility>
 
 namespace uap::risk {
 
 namespace {
 
-constexpr std::array<std::pair<CheckVariant, std::string_view>, 6> kChecks{{
+constexpr detail::NameTable<CheckVariant, 6> kChecks{{
     {CheckVariant::none, "none"},
     {CheckVariant::sau, "sau"},
     {CheckVariant::lau, "lau"},
@@ -54,21 +54,22 @@ std::string text(const YAML::Node& node, std::string_view source, const std::str
   }
 }
 
+/// The value a string node names, by `parse` (one of the parse_* functions); `valid` lists the
+/// names for the error message.
+template <class Parse>
+auto choice(const YAML::Node& node, std::string_view source, const std::string& key, Parse parse,
+            std::string_view valid) {
+  const auto s = text(node, source, key);
+  const auto v = parse(s);
+  if (!v) fail(source, key, "'" + s + "' is not " + std::string(valid));
+  return *v;
+}
+
 }  // namespace
 
-std::string_view to_string(CheckVariant v) {
-  for (const auto& [c, n] : kChecks) {
-    if (c == v) return n;
-  }
-  return "unknown";
-}
+std::string_view to_string(CheckVariant v) { return detail::name_in(kChecks, v); }
 
-std::optional<CheckVariant> parse_check_variant(std::string_view s) {
-  for (const auto& [c, n] : kChecks) {
-    if (n == s) return c;
-  }
-  return std::nullopt;
-}
+std::optional<CheckVariant> parse_check_variant(std::string_view s) { return detail::value_in(kChecks, s); }
 
 void RiskParameters::validate() const {
   const auto bad = [](const std::string& key, const std::string& what) {
@@ -126,16 +127,12 @@ RiskParameters parse_risk_parameters(std::string_view yaml_text, std::string_vie
     if (!h.IsMap()) fail(source, "harm", "must be a map");
     reject_unknown(h, {"model", "combination", "min_obstacle_mass_kg"}, source, "harm.");
     if (h["model"]) {
-      const auto s = text(h["model"], source, "harm.model");
-      const auto m = parse_harm_model(s);
-      if (!m) fail(source, "harm.model", "'" + s + "' is not reduced_symmetric, reduced_asymmetric or ignore_angle");
-      p.harm.model = *m;
+      p.harm.model = choice(h["model"], source, "harm.model", parse_harm_model,
+                            "reduced_symmetric, reduced_asymmetric or ignore_angle");
     }
     if (h["combination"]) {
-      const auto s = text(h["combination"], source, "harm.combination");
-      const auto c = parse_harm_combination(s);
-      if (!c) fail(source, "harm.combination", "'" + s + "' is not sum, max, ego or obstacle");
-      p.harm.combination = *c;
+      p.harm.combination = choice(h["combination"], source, "harm.combination", parse_harm_combination,
+                                  "sum, max, ego or obstacle");
     }
     if (h["min_obstacle_mass_kg"]) p.harm.min_obstacle_mass_kg = number(h["min_obstacle_mass_kg"], source, "harm.min_obstacle_mass_kg");
   }
@@ -145,10 +142,7 @@ RiskParameters parse_risk_parameters(std::string_view yaml_text, std::string_vie
     if (c["cc_th1"]) p.cc_th1 = number(c["cc_th1"], source, "collision_check.cc_th1");
     if (c["cc_th2"]) p.cc_th2 = number(c["cc_th2"], source, "collision_check.cc_th2");
     if (c["eu_variant"]) {
-      const auto s = text(c["eu_variant"], source, "collision_check.eu_variant");
-      const auto v = parse_check_variant(s);
-      if (!v) fail(source, "collision_check.eu_variant", "'" + s + "' is not ic or mc");
-      p.eu_check = *v;
+      p.eu_check = choice(c["eu_variant"], source, "collision_check.eu_variant", parse_check_variant, "ic or mc");
     }
   }
   try {

@@ -172,30 +172,6 @@ __attribute__((target("avx2,fma"))) inline __m256d tail_mass4(__m256d d2) {
   return _mm256_blendv_pd(c, _mm256_set1_pd(1.0), inside);
 }
 
-__attribute__((target("avx2,fma"))) void tail_mass_avx2(const double* d2, int n, double* out) {
-  int q = 0;
-  for (; q + 4 <= n; q += 4) _mm256_storeu_pd(out + q, tail_mass4(_mm256_loadu_pd(d2 + q)));
-  if (q < n) {
-    alignas(32) double in[4] = {0.0, 0.0, 0.0, 0.0};
-    alignas(32) double res[4];
-    for (int i = q; i < n; ++i) in[i - q] = d2[i];
-    _mm256_store_pd(res, tail_mass4(_mm256_load_pd(in)));
-    for (int i = q; i < n; ++i) out[i] = res[i - q];
-  }
-}
-
-__attribute__((target("avx2,fma"))) void normal_cdf_avx2(const double* x, int n, double* out) {
-  int q = 0;
-  for (; q + 4 <= n; q += 4) _mm256_storeu_pd(out + q, normal_cdf4(_mm256_loadu_pd(x + q)));
-  if (q < n) {
-    alignas(32) double in[4] = {0.0, 0.0, 0.0, 0.0};
-    alignas(32) double res[4];
-    for (int i = q; i < n; ++i) in[i - q] = x[i];
-    _mm256_store_pd(res, normal_cdf4(_mm256_load_pd(in)));
-    for (int i = q; i < n; ++i) out[i] = res[i - q];
-  }
-}
-
 __attribute__((target("avx2,fma"))) inline __m256d logistic4(__m256d v) {
   // exp4 takes arguments <= 0: for x >= 0, 1 / (1 + e^-x); for x < 0, e^x / (1 + e^x).
   const __m256d one = _mm256_set1_pd(1.0);
@@ -205,14 +181,17 @@ __attribute__((target("avx2,fma"))) inline __m256d logistic4(__m256d v) {
   return _mm256_blendv_pd(inv, _mm256_mul_pd(e, inv), neg);
 }
 
-__attribute__((target("avx2,fma"))) void logistic_avx2(const double* x, int n, double* out) {
+/// out[q] = Kernel(x[q]) for q < n (any n >= 0), four at a time; the last partial vector padded
+/// with zeros.
+template <__m256d (*Kernel)(__m256d)>
+__attribute__((target("avx2,fma"))) void map4(const double* x, int n, double* out) {
   int q = 0;
-  for (; q + 4 <= n; q += 4) _mm256_storeu_pd(out + q, logistic4(_mm256_loadu_pd(x + q)));
+  for (; q + 4 <= n; q += 4) _mm256_storeu_pd(out + q, Kernel(_mm256_loadu_pd(x + q)));
   if (q < n) {
     alignas(32) double in[4] = {0.0, 0.0, 0.0, 0.0};
     alignas(32) double res[4];
     for (int i = q; i < n; ++i) in[i - q] = x[i];
-    _mm256_store_pd(res, logistic4(_mm256_load_pd(in)));
+    _mm256_store_pd(res, Kernel(_mm256_load_pd(in)));
     for (int i = q; i < n; ++i) out[i] = res[i - q];
   }
 }
@@ -243,7 +222,7 @@ void plackett_sums(const double* a, const double* b, const double* w, int nodes,
 void normal_cdf_batch(const double* x, int n, double* out) {
 #ifdef UAP_RISK_HAVE_AVX2_KERNEL
   if (has_avx2()) {
-    normal_cdf_avx2(x, n, out);
+    map4<normal_cdf4>(x, n, out);
     return;
   }
 #endif
@@ -253,7 +232,7 @@ void normal_cdf_batch(const double* x, int n, double* out) {
 void tail_mass_batch(const double* d2, int n, double* out) {
 #ifdef UAP_RISK_HAVE_AVX2_KERNEL
   if (has_avx2()) {
-    tail_mass_avx2(d2, n, out);
+    map4<tail_mass4>(d2, n, out);
     return;
   }
 #endif
@@ -263,7 +242,7 @@ void tail_mass_batch(const double* d2, int n, double* out) {
 void logistic_batch(const double* x, int n, double* out) {
 #ifdef UAP_RISK_HAVE_AVX2_KERNEL
   if (has_avx2()) {
-    logistic_avx2(x, n, out);
+    map4<logistic4>(x, n, out);
     return;
   }
 #endif

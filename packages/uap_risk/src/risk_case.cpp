@@ -223,20 +223,26 @@ RiskCase parse_risk_case(const json& j) {
 
 namespace {
 
+/// The JSON array of to_json(x) for every x of items, in order.
+template <class Items, class ToJson>
+json json_array(const Items& items, ToJson to_json) {
+  json out = json::array();
+  for (const auto& x : items) out.push_back(to_json(x));
+  return out;
+}
+
 json check_json(const CheckDetail& c, CheckVariant v) {
   json out = {{"variant", std::string(to_string(v))},
               {"pass", c.result.pass},
               {"collision_rate", c.result.collision_rate},
               {"obstacle_id", c.result.obstacle_id}};
-  json obs = json::array();
-  for (const auto& o : c.obstacles) {
-    obs.push_back({{"id", o.obstacle_id},
-                   {"collides", o.collides},
-                   {"member_rate", o.member_rate},
-                   {"rate", o.rate},
-                   {"pass", o.pass}});
-  }
-  out["obstacles"] = std::move(obs);
+  out["obstacles"] = json_array(c.obstacles, [](const CheckDetail::Obstacle& o) {
+    return json{{"id", o.obstacle_id},
+                {"collides", o.collides},
+                {"member_rate", o.member_rate},
+                {"rate", o.rate},
+                {"pass", o.pass}};
+  });
   return out;
 }
 
@@ -297,14 +303,13 @@ json evaluate_case(const RiskCase& rc) {
     }
     const RiskDetail d = model->detail(rc.ego);
     const CheckDetail c = model->check(rc.ego);
-    json per = json::array();
-    for (const auto& o : d.obstacles) {
-      per.push_back({{"id", o.obstacle_id},
-                     {"risk", o.risk},
-                     {"per_step", o.per_step},
-                     {"per_member", o.per_member},
-                     {"per_mode", o.per_mode}});
-    }
+    json per = json_array(d.obstacles, [](const ObstacleDetail& o) {
+      return json{{"id", o.obstacle_id},
+                  {"risk", o.risk},
+                  {"per_step", o.per_step},
+                  {"per_member", o.per_member},
+                  {"per_mode", o.per_mode}};
+    });
     models[name] = {{"components", std::string(to_string(model->spec().components))},
                     {"g_ale", std::string(to_string(model->spec().aleatoric))},
                     {"g_epi", std::string(to_string(model->spec().epistemic))},

@@ -67,6 +67,37 @@ Mat2 covariance(double sx, double sy, double rho) {
   return c;
 }
 
+/// A near-singular covariance: variance `major` along heading `theta`, `major * ratio` across it.
+Mat2 line_covariance(double theta, double major, double ratio) {
+  const Mat2 R = Eigen::Rotation2Dd(theta).toRotationMatrix();
+  Mat2 D = Mat2::Zero();
+  D(0, 0) = major;
+  D(1, 1) = major * ratio;
+  Mat2 cov = R * D * R.transpose();
+  cov(1, 0) = cov(0, 1);
+  return cov;
+}
+
+/// A random ego footprint (4.508 m x 1.61 m) and obstacle centre and heading: both centres uniform
+/// in [-extent_x, extent_x] x [-extent_y, extent_y], both headings in [-pi, pi].
+struct RandomPose {
+  OrientedBox ego;
+  Vec2 center;
+  double yaw = 0.0;
+};
+
+RandomPose random_pose(std::mt19937_64& rng, double extent_x, double extent_y) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RandomPose r;
+  r.ego.center = Vec2(extent_x * u(rng), extent_y * u(rng));
+  r.ego.yaw = kPi * u(rng);
+  r.ego.length = 4.508;
+  r.ego.width = 1.61;
+  r.center = Vec2(extent_x * u(rng), extent_y * u(rng));
+  r.yaw = kPi * u(rng);
+  return r;
+}
+
 TEST(RectangleProbability, MatchesMonteCarloOnThousandRandomCases) {
   constexpr std::size_t kSamples = 1000000;
   const NormalBank bank(kSamples, 20240601);
@@ -82,12 +113,8 @@ TEST(RectangleProbability, MatchesMonteCarloOnThousandRandomCases) {
     Mat2 cov = covariance(sx, sy, rho);
     if (i % 5 == 4) {
       const double theta = uni(rng) * kPi;
-      const Eigen::Rotation2Dd R(theta);
-      Mat2 D = Mat2::Zero();
-      D(0, 0) = log_uniform(0.1, 4.0);
-      D(1, 1) = D(0, 0) * log_uniform(1e-8, 1e-4);
-      cov = R.toRotationMatrix() * D * R.toRotationMatrix().transpose();
-      cov(1, 0) = cov(0, 1);
+      const double major = log_uniform(0.1, 4.0);
+      cov = line_covariance(theta, major, log_uniform(1e-8, 1e-4));
     }
     OrientedBox rect;
     rect.yaw = (2.0 * uni(rng) - 1.0) * kPi;
@@ -175,17 +202,11 @@ TEST(CollisionProbability, FusedEqualsTheLiteralThreeByThree) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < 300; ++i) {
-    OrientedBox ego;
-    ego.center = Vec2(3.0 * u(rng), 3.0 * u(rng));
-    ego.yaw = kPi * u(rng);
-    ego.length = 4.508;
-    ego.width = 1.61;
-    const Vec2 center(3.0 * u(rng), 3.0 * u(rng));
-    const double yaw = kPi * u(rng);
+    const RandomPose r = random_pose(rng, 3.0, 3.0);
     const double len = 4.0 + u(rng);
     const Mat2 cov = covariance(0.2 + std::abs(u(rng)), 0.2 + std::abs(u(rng)), 0.995 * u(rng));
-    const double literal = collision_probability_reference(ego, center, yaw, len, cov);
-    const double fused = collision_probability(EgoBox::of(ego), ObstacleGaussian::from(center, yaw, len, cov));
+    const double literal = collision_probability_reference(r.ego, r.center, r.yaw, len, cov);
+    const double fused = collision_probability(EgoBox::of(r.ego), ObstacleGaussian::from(r.center, r.yaw, len, cov));
     EXPECT_NEAR(fused, literal, 1e-12) << i;
     EXPECT_GE(fused, 0.0);
     EXPECT_LE(fused, 1.0 + 1e-12);
@@ -217,25 +238,15 @@ TEST(CollisionProbability, BoundIsNeverBelowTheProbability) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int tight = 0;
   for (int i = 0; i < 20000; ++i) {
-    OrientedBox ego;
-    ego.center = Vec2(6.0 * u(rng), 4.0 * u(rng));
-    ego.yaw = kPi * u(rng);
-    ego.length = 4.508;
-    ego.width = 1.61;
-    const Vec2 center(6.0 * u(rng), 4.0 * u(rng));
-    const double yaw = kPi * u(rng);
+    const RandomPose r = random_pose(rng, 6.0, 4.0);
     const double len = i % 7 == 0 ? 0.0 : 4.5 + u(rng);
     Mat2 cov = covariance(0.05 + 1.5 * std::abs(u(rng)), 0.05 + 1.5 * std::abs(u(rng)), 0.999 * u(rng));
     if (i % 5 == 0) {  // near-singular
-      const Eigen::Rotation2Dd R(kPi * u(rng));
-      Mat2 D = Mat2::Zero();
-      D(0, 0) = 0.1 + std::abs(u(rng));
-      D(1, 1) = D(0, 0) * 1e-7;
-      cov = R.toRotationMatrix() * D * R.toRotationMatrix().transpose();
-      cov(1, 0) = cov(0, 1);
+      const double theta = kPi * u(rng);
+      cov = line_covariance(theta, 0.1 + std::abs(u(rng)), 1e-7);
     }
-    const EgoBox e = EgoBox::of(ego);
-    const ObstacleGaussian g = ObstacleGaussian::from(center, yaw, len, cov);
+    const EgoBox e = EgoBox::of(r.ego);
+    const ObstacleGaussian g = ObstacleGaussian::from(r.center, r.yaw, len, cov);
     const double p = collision_probability(e, g);
     const double b = collision_probability_bound(e, g);
     // P itself is accurate to ~1e-13 absolute (the quadrature), so below that it is noise.

@@ -1,5 +1,5 @@
 // Tests of harm.hpp: the facts file's check values, symmetry and monotonicity in Delta v, angles,
-// masses and the combination of the two parties' harms.
+// masses, the combination of the two parties' harms and the trigonometry-free form.
 #include "uap_risk/harm.hpp"
 
 #include <gtest/gtest.h>
@@ -87,9 +87,21 @@ CollisionState head_on(double v_ego, double v_obs) {
   return s;
 }
 
-TEST(Harm, CollisionHarmSymmetricForEqualVehicles) {
+/// `s` with another obstacle: of type `type` and mass `mass_kg`.
+CollisionState with_obstacle(CollisionState s, ObstacleType type, double mass_kg) {
+  s.obs_type = type;
+  s.obs_mass_kg = mass_kg;
+  return s;
+}
+
+HarmParameters combined_by(HarmCombination c) {
   HarmParameters p;
-  p.combination = HarmCombination::sum;
+  p.combination = c;
+  return p;
+}
+
+TEST(Harm, CollisionHarmSymmetricForEqualVehicles) {
+  HarmParameters p = combined_by(HarmCombination::sum);
   const CollisionHarm h = collision_harm(head_on(10.0, 6.0), p);
   // Equal masses, both frontal: each party gets half of Delta v = 16 m/s.
   EXPECT_NEAR(h.ego, occupant_injury(8.0, ImpactArea::front, HarmModel::reduced_symmetric), 1e-15);
@@ -104,27 +116,18 @@ TEST(Harm, CollisionHarmSymmetricForEqualVehicles) {
 }
 
 TEST(Harm, MassSplitsDeltaV) {
-  HarmParameters p;
-  p.combination = HarmCombination::ego;
-  CollisionState s = head_on(10.0, 0.0);
-  s.obs_type = ObstacleType::truck;
-  s.obs_mass_kg = 25000.0;
-  const double ego_vs_truck = collision_harm(s, p).combined;
-  s.obs_mass_kg = 1093.3;
-  s.obs_type = ObstacleType::car;
-  EXPECT_GT(ego_vs_truck, collision_harm(s, p).combined);
+  const HarmParameters p = combined_by(HarmCombination::ego);
+  const CollisionState s = head_on(10.0, 0.0);
+  EXPECT_GT(collision_harm(with_obstacle(s, ObstacleType::truck, 25000.0), p).combined, collision_harm(s, p).combined);
 }
 
 TEST(Harm, VulnerableAndStatic) {
-  HarmParameters p;
-  p.combination = HarmCombination::obstacle;
-  CollisionState s = head_on(10.0, 1.0);
-  s.obs_type = ObstacleType::pedestrian;
-  s.obs_mass_kg = 75.0;
+  const HarmParameters p = combined_by(HarmCombination::obstacle);
   const double dv_obs = 1093.3 / (1093.3 + 75.0) * 11.0;
-  EXPECT_NEAR(collision_harm(s, p).combined, unprotected_injury(dv_obs), 1e-14);
-  s.obs_type = ObstacleType::pillar;
-  EXPECT_EQ(collision_harm(s, p).combined, 1.0);
+  const CollisionState s = head_on(10.0, 1.0);
+  EXPECT_NEAR(collision_harm(with_obstacle(s, ObstacleType::pedestrian, 75.0), p).combined, unprotected_injury(dv_obs),
+              1e-14);
+  EXPECT_EQ(collision_harm(with_obstacle(s, ObstacleType::pillar, 75.0), p).combined, 1.0);
   EXPECT_NEAR(boundary_harm(20.0), 0.291, 5e-4);
 }
 
@@ -145,14 +148,6 @@ TEST(Harm, NamesRoundTrip) {
   EXPECT_FALSE(parse_harm_model("symmetric").has_value());
   EXPECT_EQ(parse_harm_combination("max"), HarmCombination::max);
 }
-
-}  // namespace
-}  // namespace uap::risk
-
-namespace uap::risk {
-namespace {
-
-using core::ObstacleType;
 
 TEST(Harm, HeadingFormEqualsCollisionHarm) {
   // The trigonometry-free form of the risk hot path against collision_harm, every model,
