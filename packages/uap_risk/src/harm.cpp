@@ -1,7 +1,7 @@
 // Logistic injury models and the harm of one collision (REFERENCE_FACTS "Harm").
 #include "uap_risk/harm.hpp"
 
-#include "name_table.hpp"
+#include "uap_core/enum_names.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,24 +21,24 @@ double wrap(double a) {
   return a - kPi;
 }
 
-constexpr detail::NameTable<HarmModel, 3> kModels{{
+constexpr core::EnumName<HarmModel> kModels[] = {
     {HarmModel::reduced_symmetric, "reduced_symmetric"},
     {HarmModel::reduced_asymmetric, "reduced_asymmetric"},
     {HarmModel::ignore_angle, "ignore_angle"},
-}};
-constexpr detail::NameTable<HarmCombination, 4> kCombinations{{
+};
+constexpr core::EnumName<HarmCombination> kCombinations[] = {
     {HarmCombination::sum, "sum"},
     {HarmCombination::max, "max"},
     {HarmCombination::ego, "ego"},
     {HarmCombination::obstacle, "obstacle"},
-}};
+};
 
 }  // namespace
 
-std::string_view to_string(HarmModel m) { return detail::name_in(kModels, m); }
-std::optional<HarmModel> parse_harm_model(std::string_view s) { return detail::value_in(kModels, s); }
-std::string_view to_string(HarmCombination c) { return detail::name_in(kCombinations, c); }
-std::optional<HarmCombination> parse_harm_combination(std::string_view s) { return detail::value_in(kCombinations, s); }
+std::string_view to_string(HarmModel m) { return core::enum_name(kModels, m, "unknown"); }
+std::optional<HarmModel> parse_harm_model(std::string_view s) { return core::enum_from_name(kModels, s); }
+std::string_view to_string(HarmCombination c) { return core::enum_name(kCombinations, c, "unknown"); }
+std::optional<HarmCombination> parse_harm_combination(std::string_view s) { return core::enum_from_name(kCombinations, s); }
 
 ImpactArea impact_area(double angle_rad) {
   const double a = wrap(angle_rad);

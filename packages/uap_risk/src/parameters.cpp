@@ -1,7 +1,7 @@
 // YAML loading and validation of RiskParameters.
 #include "uap_risk/parameters.hpp"
 
-#include "name_table.hpp"
+#include "uap_core/enum_names.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -15,14 +15,14 @@ namespace uap::risk {
 
 namespace {
 
-constexpr detail::NameTable<CheckVariant, 6> kChecks{{
+constexpr core::EnumName<CheckVariant> kChecks[] = {
     {CheckVariant::none, "none"},
     {CheckVariant::sau, "sau"},
     {CheckVariant::lau, "lau"},
     {CheckVariant::ic, "ic"},
     {CheckVariant::mc, "mc"},
     {CheckVariant::layered, "layered"},
-}};
+};
 
 [[noreturn]] void fail(std::string_view source, const std::string& key, const std::string& what) {
   throw std::invalid_argument(std::string(source) + ": " + key + ": " + what);
@@ -67,9 +67,9 @@ auto choice(const YAML::Node& node, std::string_view source, const std::string& 
 
 }  // namespace
 
-std::string_view to_string(CheckVariant v) { return detail::name_in(kChecks, v); }
+std::string_view to_string(CheckVariant v) { return core::enum_name(kChecks, v, "unknown"); }
 
-std::optional<CheckVariant> parse_check_variant(std::string_view s) { return detail::value_in(kChecks, s); }
+std::optional<CheckVariant> parse_check_variant(std::string_view s) { return core::enum_from_name(kChecks, s); }
 
 void RiskParameters::validate() const {
   const auto bad = [](const std::string& key, const std::string& what) {
