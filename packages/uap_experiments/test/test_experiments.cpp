@@ -13,6 +13,7 @@
 
 namespace fs = std::filesystem;
 namespace sim = uap::sim;
+namespace experiments = uap::experiments;
 
 namespace {
 

@@ -25,6 +25,8 @@
 
 namespace fs = std::filesystem;
 namespace sim = uap::sim;
+namespace experiments = uap::experiments;
+namespace generator = uap::generator;
 
 namespace {
 
