@@ -37,9 +37,9 @@ int run_info(const std::vector<std::string>& files, bool json) {
 int run_render(const std::string& file, const std::string& out, int step) {
   try {
     const auto sc = scenario::read_scenario(file);
-    RenderOptions opt;
+    viz::RenderOptions opt;
     opt.step = step;
-    render_scenario(sc, out, opt);
+    viz::render_scenario(sc, out, opt);
     std::cout << "wrote " << out << "\n";
     return kOk;
   } catch (const std::exception& e) {

@@ -141,7 +141,7 @@ int run_run(const RunArgs& a) {
       std::ostringstream log;
       for (const auto& s : full.steps) log << experiments::step_json(s).dump() << "\n";
       log << nlohmann::json{{"outcome", outcome}}.dump() << "\n";
-      sim::write_file_atomically(fs::path(a.render) / "steps.jsonl", log.str());
+      core::write_file_atomically(fs::path(a.render) / "steps.jsonl", log.str());
       const auto sc = scenario::read_scenario(a.file);
       viz::RunRenderOptions ro;
       ro.title = r.scenario + " · " + r.method + " · " + r.perception;
