@@ -63,9 +63,9 @@ TEST(BoxesOverlap, Basics) {
   EXPECT_TRUE(boxes_overlap(a, OrientedBox{Vec2(0.1, 0.1), 0.3, 0.5, 0.5}));
 }
 
-// FCL and the separating-axis test against CGAL's exact answer. Pairs within 1e-6 m of touching are ambiguous in floating point
-// (FCL's box-box test works with tolerances) and are skipped: a pair counts only when the answer is
-// the same for both boxes shrunk and both grown by 1e-6 m.
+// FCL and the separating-axis test against CGAL's exact answer. Pairs within 1e-6 m of touching
+// are ambiguous in floating point (FCL's box-box test works with tolerances) and are skipped: a
+// pair counts only when the answer is the same for both boxes shrunk and both grown by 1e-6 m.
 TEST(BoxesOverlap, AgreesWithCgalOnRandomPairs) {
   constexpr double kMargin = 1e-6;
   std::mt19937 rng(7);
