@@ -2,6 +2,7 @@
 #include "uap_dds/convert.hpp"
 
 #include <string>
+#include <vector>
 
 namespace uap::dds {
 namespace {
@@ -15,6 +16,19 @@ core::ObstacleType obstacle_type(int v, const std::string& where) {
                        std::to_string(kObstacleTypes - 1) + "]");
   }
   return static_cast<core::ObstacleType>(v);
+}
+
+// The conversions as function objects, for the sequences of a message.
+constexpr auto kToMsg = [](const auto& value) { return to_msg(value); };
+constexpr auto kFromMsg = [](const auto& msg) { return from_msg(msg); };
+
+/// Each element of `from` through `convert` (kToMsg or kFromMsg), in order.
+template <class From, class Convert>
+auto converted(const std::vector<From>& from, Convert convert) {
+  std::vector<decltype(convert(from.front()))> to;
+  to.reserve(from.size());
+  for (const auto& x : from) to.push_back(convert(x));
+  return to;
 }
 
 }  // namespace
@@ -32,15 +46,19 @@ uap_msgs::VehicleState to_msg(const core::State& s) {
 }
 
 core::State from_msg(const uap_msgs::VehicleState& m) {
-  core::State s;
-  s.t_s = m.t_s();
-  s.x = m.x();
-  s.y = m.y();
-  s.yaw = m.yaw();
-  s.v = m.v();
-  s.a = m.a();
-  s.curvature = m.curvature();
-  return s;
+  return {.t_s = m.t_s(), .x = m.x(), .y = m.y(), .yaw = m.yaw(), .v = m.v(), .a = m.a(), .curvature = m.curvature()};
+}
+
+uap_msgs::ObservedSample to_msg(const core::ObservedSample& s) {
+  uap_msgs::ObservedSample m;
+  m.step(s.step);
+  m.observed(s.observed);
+  m.state(to_msg(s.state));
+  return m;
+}
+
+core::ObservedSample from_msg(const uap_msgs::ObservedSample& m) {
+  return {.step = m.step(), .observed = m.observed(), .state = from_msg(m.state())};
 }
 
 uap_msgs::ObservedObstacle to_msg(const core::ObservedObstacle& o) {
@@ -49,26 +67,16 @@ uap_msgs::ObservedObstacle to_msg(const core::ObservedObstacle& o) {
   m.type(static_cast<int32_t>(o.type));
   m.length_m(o.length_m);
   m.width_m(o.width_m);
-  m.history().reserve(o.history.size());
-  for (const auto& h : o.history) {
-    uap_msgs::ObservedSample s;
-    s.step(h.step);
-    s.observed(h.observed);
-    s.state(to_msg(h.state));
-    m.history().push_back(std::move(s));
-  }
+  m.history(converted(o.history, kToMsg));
   return m;
 }
 
 core::ObservedObstacle from_msg(const uap_msgs::ObservedObstacle& m) {
-  core::ObservedObstacle o;
-  o.id = m.id();
-  o.type = obstacle_type(m.type(), "Observation: obstacle " + std::to_string(m.id()));
-  o.length_m = m.length_m();
-  o.width_m = m.width_m();
-  o.history.reserve(m.history().size());
-  for (const auto& s : m.history()) o.history.push_back({s.step(), s.observed(), from_msg(s.state())});
-  return o;
+  return {.id = m.id(),
+          .type = obstacle_type(m.type(), "Observation: obstacle " + std::to_string(m.id())),
+          .length_m = m.length_m(),
+          .width_m = m.width_m(),
+          .history = converted(m.history(), kFromMsg)};
 }
 
 uap_msgs::Observation to_msg(const CycleInput& in) {
@@ -80,8 +88,7 @@ uap_msgs::Observation to_msg(const CycleInput& in) {
   m.horizon_steps(in.horizon_steps);
   m.dt_s(in.dt_s);
   m.ego(to_msg(in.ego));
-  m.obstacles().reserve(in.obstacles.size());
-  for (const auto& o : in.obstacles) m.obstacles().push_back(to_msg(o));
+  m.obstacles(converted(in.obstacles, kToMsg));
   return m;
 }
 
@@ -94,16 +101,13 @@ CycleInput from_msg(const uap_msgs::Observation& m) {
     throw MessageError("Observation of cycle " + std::to_string(m.cycle()) + ": dt_s " + std::to_string(m.dt_s()) +
                        " is not positive");
   }
-  CycleInput in;
-  in.cycle = m.cycle();
-  in.step = m.step();
-  in.t0_s = m.t0_s();
-  in.horizon_steps = m.horizon_steps();
-  in.dt_s = m.dt_s();
-  in.ego = from_msg(m.ego());
-  in.obstacles.reserve(m.obstacles().size());
-  for (const auto& o : m.obstacles()) in.obstacles.push_back(from_msg(o));
-  return in;
+  return {.cycle = m.cycle(),
+          .step = m.step(),
+          .t0_s = m.t0_s(),
+          .horizon_steps = m.horizon_steps(),
+          .dt_s = m.dt_s(),
+          .ego = from_msg(m.ego()),
+          .obstacles = converted(m.obstacles(), kFromMsg)};
 }
 
 uap_msgs::ObstaclePrediction to_msg(const core::ObstaclePrediction& p) {
@@ -175,19 +179,12 @@ uap_msgs::PredictionSet to_msg(const core::PredictionSet& p, int cycle, int step
   m.t0_s(p.t0_s);
   m.dt_s(p.dt_s);
   m.age_s(p.age_s);
-  m.obstacles().reserve(p.obstacles.size());
-  for (const auto& o : p.obstacles) m.obstacles().push_back(to_msg(o));
+  m.obstacles(converted(p.obstacles, kToMsg));
   return m;
 }
 
 core::PredictionSet from_msg(const uap_msgs::PredictionSet& m) {
-  core::PredictionSet p;
-  p.t0_s = m.t0_s();
-  p.dt_s = m.dt_s();
-  p.age_s = m.age_s();
-  p.obstacles.reserve(m.obstacles().size());
-  for (const auto& o : m.obstacles()) p.obstacles.push_back(from_msg(o));
-  return p;
+  return {.t0_s = m.t0_s(), .dt_s = m.dt_s(), .obstacles = converted(m.obstacles(), kFromMsg), .age_s = m.age_s()};
 }
 
 uap_msgs::PlannedTrajectory to_msg(const CycleOutput& out) {
@@ -198,8 +195,7 @@ uap_msgs::PlannedTrajectory to_msg(const CycleOutput& out) {
   m.reason(out.reason);
   m.error(out.error);
   m.dt_s(out.trajectory.dt_s);
-  m.states().reserve(out.trajectory.states.size());
-  for (const auto& s : out.trajectory.states) m.states().push_back(to_msg(s));
+  m.states(converted(out.trajectory.states, kToMsg));
   m.total_ms(out.timings.total_ms);
   m.candidates_ms(out.timings.candidates_ms);
   m.checks_ms(out.timings.checks_ms);
@@ -217,25 +213,21 @@ CycleOutput from_msg(const uap_msgs::PlannedTrajectory& m) {
     throw MessageError("PlannedTrajectory of cycle " + std::to_string(m.cycle()) + ": status " +
                        std::to_string(m.status()) + " is out of range [0, " + std::to_string(kPlanStatuses - 1) + "]");
   }
-  CycleOutput out;
-  out.cycle = m.cycle();
-  out.step = m.step();
-  out.status = static_cast<core::PlanStatus>(m.status());
-  out.reason = m.reason();
-  out.error = m.error();
-  out.trajectory.dt_s = m.dt_s();
-  out.trajectory.states.reserve(m.states().size());
-  for (const auto& s : m.states()) out.trajectory.states.push_back(from_msg(s));
-  out.timings.total_ms = m.total_ms();
-  out.timings.candidates_ms = m.candidates_ms();
-  out.timings.checks_ms = m.checks_ms();
-  out.timings.risk_ms = m.risk_ms();
-  out.timings.refine_ms = m.refine_ms();
-  out.has_risk = m.has_risk();
-  out.risk_prediction = m.risk_prediction();
-  out.prediction_aged = m.prediction_aged();
-  out.prediction_age_s = m.prediction_age_s();
-  return out;
+  return {.cycle = m.cycle(),
+          .step = m.step(),
+          .status = static_cast<core::PlanStatus>(m.status()),
+          .reason = m.reason(),
+          .error = m.error(),
+          .trajectory = {.dt_s = m.dt_s(), .states = converted(m.states(), kFromMsg)},
+          .timings = {.total_ms = m.total_ms(),
+                      .candidates_ms = m.candidates_ms(),
+                      .checks_ms = m.checks_ms(),
+                      .risk_ms = m.risk_ms(),
+                      .refine_ms = m.refine_ms()},
+          .has_risk = m.has_risk(),
+          .risk_prediction = m.risk_prediction(),
+          .prediction_aged = m.prediction_aged(),
+          .prediction_age_s = m.prediction_age_s()};
 }
 
 }  // namespace uap::dds

@@ -4,11 +4,9 @@
 // with the last prediction it has (aged), and publishes the plan.
 #include "node_common.hpp"
 
-#include "uap_scenario/io.hpp"
 #include "uap_sim/simulator.hpp"
 
 #include <chrono>
-#include <csignal>
 #include <memory>
 
 namespace uap::dds {
@@ -17,55 +15,27 @@ constexpr const char* kMe = "uap_planner_node";
 }  // namespace
 
 int run_planner_node(const NodeOptions& o) {
-  scenario::Scenario sc;
-  sim::MethodInstance inst;
+  detail::MethodPart part;
   std::unique_ptr<sim::ClosedLoop> fixtures;
   core::PlanningGoal goal;
   const sim::SimulationConfig config;  // the ego vehicle of the simulator's loop
-  try {
-    sim::MethodSpec spec = detail::load_method(o);
-    sc = scenario::read_scenario(o.scenario);
-    spec.predictor = "none";  // the prediction node predicts
-    const int pp = sc.planning_problems.empty() ? -1 : sc.planning_problems.front().id;
-    inst = sim::instantiate(spec, sim::MethodContext{&sc, o.scenario, pp}, o.planner);
-    if (pp >= 0) {
-      fixtures = std::make_unique<sim::ClosedLoop>(sc, pp, config);
-      goal = sim::planning_goal(sc, fixtures->problem(), fixtures->reference());
+  const auto load = [&] {
+    // The prediction node predicts.
+    detail::build_part(part, o, [](sim::MethodSpec& spec) { spec.predictor = "none"; }, o.planner);
+    if (part.context.planning_problem_id >= 0) {
+      fixtures = std::make_unique<sim::ClosedLoop>(part.sc, part.context.planning_problem_id, config);
+      goal = sim::planning_goal(part.sc, fixtures->problem(), fixtures->reference());
     }
-  } catch (const std::exception& e) {
-    std::cerr << kMe << ": " << e.what() << "\n";
-    return kNodeBadInput;
-  }
-  try {
-    const int domain = o.domain_id >= 0 ? o.domain_id : domain_id_from_environment();
-    Session session(domain, static_cast<int>(NodeRole::planner), kMe);
+  };
+  const auto run = [&]() -> int {
+    Session session = detail::open_session(o, NodeRole::planner);
     detail::PredictionReader preds(session, kPredictionTopic);
     detail::TrajectoryWriter traj(session, kTrajectoryTopic);
-    if (const WaitResult w = traj.wait_matched(1, o.timeouts.startup_s); w != WaitResult::received) {
-      detail::report_startup(kMe, std::string("uap_sim_node subscribed to ") + kTrajectoryTopic, domain, o.timeouts.startup_s, w);
+    if (!detail::wait_for_peer(traj, session, o, kMe, std::string("uap_sim_node subscribed to ") + kTrajectoryTopic)) {
       return kNodeFailed;
     }
-    detail::ObservationReader obs(session, kObservationTopic);
-    if (const WaitResult w = obs.wait_matched(1, o.timeouts.startup_s); w != WaitResult::received) {
-      detail::report_startup(kMe, std::string("uap_sim_node publishing ") + kObservationTopic, domain, o.timeouts.startup_s, w);
-      return kNodeFailed;
-    }
-    int last_cycle = -1;
     int aged = 0;
-    for (;;) {
-      uap_msgs::Observation msg;
-      bool finished = false;
-      const int rc = detail::next_observation(obs, o, kMe, last_cycle, msg, finished);
-      if (rc >= 0) {
-        if (finished && aged > 0) std::cerr << kMe << ": planned " << aged << " cycles with an aged prediction\n";
-        return rc;
-      }
-      if (o.fault_kill_at_cycle >= 0 && msg.cycle() >= o.fault_kill_at_cycle) {
-        std::cerr << kMe << ": fault injection: SIGKILL at cycle " << msg.cycle() << "\n";
-        std::raise(SIGKILL);
-      }
-      const CycleInput in = from_msg(msg);
-      last_cycle = in.cycle;
+    const int rc = detail::follow_cycles(session, o, kMe, [&](const CycleInput& in) {
       CycleOutput out;
       out.cycle = in.cycle;
       out.step = in.step;
@@ -107,13 +77,13 @@ int run_planner_node(const NodeOptions& o) {
         ctx.reference = fixtures->reference();
         ctx.drivable = &fixtures->drivable();
         ctx.predictions = &p;
-        ctx.risk = inst.risk.get();
+        ctx.risk = part.inst.risk.get();
         ctx.goal = &goal;
         ctx.keep_candidates = false;  // the message carries the selection only
-        core::PlanResult plan = inst.planner->plan(ctx);
-        if (inst.risk != nullptr && !plan.trajectory.empty()) {
+        core::PlanResult plan = part.inst.planner->plan(ctx);
+        if (part.inst.risk != nullptr && !plan.trajectory.empty()) {
           out.has_risk = true;
-          out.risk_prediction = inst.risk->evaluate(plan.trajectory, config.vehicle, p).total;
+          out.risk_prediction = part.inst.risk->evaluate(plan.trajectory, config.vehicle, p).total;
         }
         out.status = plan.status;
         out.reason = std::move(plan.reason);
@@ -126,11 +96,11 @@ int run_planner_node(const NodeOptions& o) {
       uap_msgs::PlannedTrajectory m = to_msg(out);
       traj.write(m);
       if (o.verbose) std::cerr << kMe << ": cycle " << in.cycle << ": " << core::to_string(out.status) << "\n";
-    }
-  } catch (const std::exception& e) {
-    std::cerr << kMe << ": " << e.what() << "\n";
-    return kNodeFailed;
-  }
+    });
+    if (rc == kNodeOk && aged > 0) std::cerr << kMe << ": planned " << aged << " cycles with an aged prediction\n";
+    return rc;
+  };
+  return detail::run_node(kMe, load, run);
 }
 
 }  // namespace uap::dds

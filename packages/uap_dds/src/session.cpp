@@ -175,22 +175,20 @@ fdds::Topic* Session::topic(const std::string& name, fdds::TypeSupport type) {
   return t;
 }
 
-fdds::DataWriterQos lockstep_writer_qos() {
-  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+namespace {
+/// `q` made lock-step; writers and readers take the same settings.
+template <class Qos>
+Qos lockstep(Qos q) {
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = 1;
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   return q;
 }
+}  // namespace
 
-fdds::DataReaderQos lockstep_reader_qos() {
-  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 1;
-  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  return q;
-}
+fdds::DataWriterQos lockstep_writer_qos() { return lockstep(fdds::DATAWRITER_QOS_DEFAULT); }
+
+fdds::DataReaderQos lockstep_reader_qos() { return lockstep(fdds::DATAREADER_QOS_DEFAULT); }
 
 }  // namespace uap::dds

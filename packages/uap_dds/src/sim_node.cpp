@@ -40,9 +40,20 @@ struct Link {
   double roundtrip_ms_sum = 0.0;
 };
 
-class ObservationCapture final : public core::Predictor {
+/// A stand-in for one of the closed loop's parts (`Part`: predictor, planner, risk model); all of
+/// them share the run's Link.
+template <class Part>
+class StandIn : public Part {
  public:
-  explicit ObservationCapture(Link& link) : link_(link) {}
+  explicit StandIn(Link& link) : link_(link) {}
+
+ protected:
+  Link& link_;
+};
+
+class ObservationCapture final : public StandIn<core::Predictor> {
+ public:
+  using StandIn::StandIn;
   [[nodiscard]] std::string_view name() const override { return "dds_observer"; }
   [[nodiscard]] core::PredictionSet predict(const std::vector<core::ObservedObstacle>& observed, double t0_s,
                                             int horizon_steps, double dt_s) override {
@@ -56,14 +67,11 @@ class ObservationCapture final : public core::Predictor {
     empty.dt_s = dt_s;
     return empty;
   }
-
- private:
-  Link& link_;
 };
 
-class RemotePlanner final : public core::TrajectoryPlanner {
+class RemotePlanner final : public StandIn<core::TrajectoryPlanner> {
  public:
-  explicit RemotePlanner(Link& link) : link_(link) {}
+  using StandIn::StandIn;
   [[nodiscard]] std::string_view name() const override { return "dds_remote"; }
   [[nodiscard]] core::PlanResult plan(const core::PlanningContext& ctx) override {
     if (!link_.has_pending) throw std::logic_error("uap_sim_node: the closed loop planned without observing first");
@@ -114,16 +122,13 @@ class RemotePlanner final : public core::TrajectoryPlanner {
     r.timings = out.timings;
     return r;
   }
-
- private:
-  Link& link_;
 };
 
 /// The closed loop's risk (prediction) per step is the planner node's: it holds the risk model
 /// and the prediction the plan was made with.
-class RelayedRisk final : public core::RiskModel {
+class RelayedRisk final : public StandIn<core::RiskModel> {
  public:
-  explicit RelayedRisk(Link& link) : link_(link) {}
+  using StandIn::StandIn;
   [[nodiscard]] std::string_view name() const override { return "dds_relayed"; }
   void prepare(const core::PredictionSet&, const core::VehicleParameters&) override {}
   [[nodiscard]] double total(const core::Trajectory&) const override { return link_.last_risk; }
@@ -138,9 +143,6 @@ class RelayedRisk final : public core::RiskModel {
                                                                const core::PredictionSet&) const override {
     return {};
   }
-
- private:
-  Link& link_;
 };
 
 void emit(const NodeOptions& o, const nlohmann::json& j) {
@@ -156,18 +158,14 @@ void emit(const NodeOptions& o, const nlohmann::json& j) {
 int run_sim_node(const NodeOptions& o) {
   sim::MethodSpec method;
   sim::PerceptionConfig perception;
-  try {
+  const auto load = [&] {
     method = detail::load_method(o);
     perception = sim::perception_preset(o.perception);
     if (!std::filesystem::exists(o.scenario)) throw std::runtime_error(o.scenario.string() + ": no such file");
-  } catch (const std::exception& e) {
-    std::cerr << kMe << ": " << e.what() << "\n";
-    emit(o, {{"error", e.what()}, {"exit", "bad_input"}});
-    return kNodeBadInput;
-  }
-  try {
-    const int domain = o.domain_id >= 0 ? o.domain_id : domain_id_from_environment();
-    Session session(domain, static_cast<int>(NodeRole::sim), kMe);
+  };
+  const auto run = [&]() -> int {
+    Session session = detail::open_session(o, NodeRole::sim);
+    const int domain = session.domain_id();
     detail::TrajectoryReader traj(session, kTrajectoryTopic);
     detail::ObservationWriter obs(session, kObservationTopic);
     // Prediction and planner nodes subscribe to the observations only once their own writers are
@@ -241,11 +239,12 @@ int run_sim_node(const NodeOptions& o) {
     emit(o, {{"outcome", experiments::outcome_json(o.scenario.string(), r)}, {"steps", steps}, {"driven", driven}, {"dds", dds}});
     if (o.verbose) std::cerr << kMe << ": " << r.scenario << ": " << r.outcome << " after " << link->cycle << " cycles\n";
     return kNodeOk;
-  } catch (const std::exception& e) {
-    std::cerr << kMe << ": " << e.what() << "\n";
-    emit(o, {{"error", e.what()}, {"exit", "failed"}});
-    return kNodeFailed;
-  }
+  };
+  // The result says why there is none.
+  const auto failed = [&](const char* what, int status) {
+    emit(o, {{"error", what}, {"exit", status == kNodeBadInput ? "bad_input" : "failed"}});
+  };
+  return detail::run_node(kMe, load, run, failed);
 }
 
 }  // namespace uap::dds

@@ -1,6 +1,7 @@
 // The DDS closed loop (three real processes over Fast DDS) against the in-process loop, and the
 // faults: a killed prediction node (the planner goes on with aged predictions), a killed planner
 // (the simulator brakes), missing peers and bad input (clear errors, bounded waits).
+#include "clean_shared_memory.hpp"
 #include "uap_dds/launch.hpp"
 #include "uap_dds/nodes.hpp"
 #include "uap_experiments/evaluation.hpp"
@@ -32,6 +33,10 @@ LaunchRequest request(const fs::path& file, const std::string& method, int domai
   r.options.domain_id = domain;
   r.options.timeouts.startup_s = 30.0;
   return r;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 std::string describe(const LaunchResult& r) {
@@ -109,53 +114,66 @@ INSTANTIATE_TEST_SUITE_P(
                       std::pair{Case{kShared / "ARG_Carcarana-4_5_T-1.xml", "cv", "occlusion"}, 175}),
     [](const auto& p) { return "domain" + std::to_string(p.param.second); });
 
-TEST(Faults, KilledPredictionNodeLeavesThePlannerWithAgedPredictions) {
-  LaunchRequest req = request(kGenerated / "ZAM_UAPTJunction-1_1_T-1.xml", "cv", 176);
-  req.kill_prediction_at_cycle = 10;
-  req.options.timeouts.prediction_deadline_s = 1.0;
-  const auto t0 = std::chrono::steady_clock::now();
-  const LaunchResult r = launch(req);
-  ASSERT_EQ(r.error, "") << describe(r);
-  ASSERT_EQ(r.nodes.size(), 3U);
-  EXPECT_TRUE(r.nodes[0].exited && r.nodes[0].exit_code == 0) << describe(r);
-  EXPECT_EQ(r.nodes[1].signal, SIGKILL) << describe(r);
-  EXPECT_TRUE(r.nodes[2].exited && r.nodes[2].exit_code == 0) << describe(r);
-  const int planned = r.result.at("outcome").at("steps").get<int>();
-  const auto& dds = r.result.at("dds");
+/// The fault runs: the T-junction with "cv", one node killed by fault injection.
+class Faults : public ::testing::Test {
+ protected:
+  /// Launches the run on `domain` with `killed` SIGKILLed at `cycle` and the deadline of the node
+  /// waiting on it set to `deadline_s`, and checks what every such run gives: a result, the other
+  /// two nodes exiting 0, no shared-memory leftovers of the domain, all within 60 s.
+  void launch_killing(NodeRole killed, int cycle, int domain, double deadline_s) {
+    LaunchRequest req = request(kGenerated / "ZAM_UAPTJunction-1_1_T-1.xml", "cv", domain);
+    if (killed == NodeRole::prediction) {
+      req.kill_prediction_at_cycle = cycle;
+      req.options.timeouts.prediction_deadline_s = deadline_s;
+    } else {
+      req.kill_planner_at_cycle = cycle;
+      req.options.timeouts.trajectory_deadline_s = deadline_s;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    run_ = launch(req);
+    ASSERT_EQ(run_.error, "") << describe(run_);
+    ASSERT_EQ(run_.nodes.size(), 3U);
+    for (const NodeRole role : {NodeRole::sim, NodeRole::prediction, NodeRole::planner}) {
+      const NodeRun& n = run_.nodes[static_cast<std::size_t>(role)];
+      if (role == killed) {
+        EXPECT_EQ(n.signal, SIGKILL) << describe(run_);
+      } else {
+        EXPECT_TRUE(n.exited && n.exit_code == 0) << describe(run_);
+      }
+    }
+    EXPECT_TRUE(domain_port_files(domain).empty()) << "shared-memory leftovers of domain " << domain;
+    EXPECT_LT(seconds_since(t0), 60.0);
+    planned_ = run_.result.at("outcome").at("steps").get<int>();
+  }
+
+  LaunchResult run_;
+  int planned_ = 0;  ///< the steps of the run
+};
+
+TEST_F(Faults, KilledPredictionNodeLeavesThePlannerWithAgedPredictions) {
+  ASSERT_NO_FATAL_FAILURE(launch_killing(NodeRole::prediction, 10, 176, 1.0));
+  const auto& dds = run_.result.at("dds");
   // Every cycle from the kill on was planned with the prediction of cycle 9, aged.
-  EXPECT_EQ(dds.at("aged_prediction_steps").get<int>(), planned - 10);
-  EXPECT_NEAR(dds.at("max_prediction_age_s").get<double>(), 0.1 * (planned - 10), 1e-6);
+  EXPECT_EQ(dds.at("aged_prediction_steps").get<int>(), planned_ - 10);
+  EXPECT_NEAR(dds.at("max_prediction_age_s").get<double>(), 0.1 * (planned_ - 10), 1e-6);
   EXPECT_EQ(dds.at("trajectory_timeouts").get<int>(), 0);
-  EXPECT_TRUE(domain_port_files(176).empty()) << "shared-memory leftovers of domain 176";
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 60.0);
 }
 
-TEST(Faults, KilledPlannerMeansEmergencyBrakingAndACleanExit) {
-  LaunchRequest req = request(kGenerated / "ZAM_UAPTJunction-1_1_T-1.xml", "cv", 177);
-  req.kill_planner_at_cycle = 5;
-  req.options.timeouts.trajectory_deadline_s = 2.0;
-  const auto t0 = std::chrono::steady_clock::now();
-  const LaunchResult r = launch(req);
-  ASSERT_EQ(r.error, "") << describe(r);
-  EXPECT_TRUE(r.nodes[0].exited && r.nodes[0].exit_code == 0) << describe(r);
-  EXPECT_TRUE(r.nodes[1].exited && r.nodes[1].exit_code == 0) << describe(r);
-  EXPECT_EQ(r.nodes[2].signal, SIGKILL) << describe(r);
-  const int planned = r.result.at("outcome").at("steps").get<int>();
-  const auto& dds = r.result.at("dds");
-  EXPECT_EQ(dds.at("trajectory_timeouts").get<int>(), planned - 5);
-  EXPECT_EQ(dds.at("emergency_braking_steps").get<int>(), planned - 5);
+TEST_F(Faults, KilledPlannerMeansEmergencyBrakingAndACleanExit) {
+  ASSERT_NO_FATAL_FAILURE(launch_killing(NodeRole::planner, 5, 177, 2.0));
+  const auto& dds = run_.result.at("dds");
+  EXPECT_EQ(dds.at("trajectory_timeouts").get<int>(), planned_ - 5);
+  EXPECT_EQ(dds.at("emergency_braking_steps").get<int>(), planned_ - 5);
   EXPECT_FALSE(dds.at("planner_gone_at_cycle").is_null()) << "the planner's departure was never noticed";
-  const auto& steps = r.result.at("steps");
-  for (int i = 5; i < planned; ++i) EXPECT_EQ(steps[i].at("status").get<std::string>(), "emergency") << "step " << i;
+  const auto& steps = run_.result.at("steps");
+  for (int i = 5; i < planned_; ++i) EXPECT_EQ(steps[i].at("status").get<std::string>(), "emergency") << "step " << i;
   // Braking at the maximum deceleration: the ego stops and stays stopped.
-  const auto& last = r.result.at("driven").back();
+  const auto& last = run_.result.at("driven").back();
   EXPECT_DOUBLE_EQ(last[4].get<double>(), 0.0);
-  EXPECT_NE(r.result.at("outcome").at("outcome").get<std::string>(), "success");
-  EXPECT_TRUE(domain_port_files(177).empty()) << "shared-memory leftovers of domain 177";
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 60.0);
+  EXPECT_NE(run_.result.at("outcome").at("outcome").get<std::string>(), "success");
 }
 
-TEST(Faults, SimulatorWithoutPeersGivesUpWithAMessage) {
+TEST_F(Faults, SimulatorWithoutPeersGivesUpWithAMessage) {
   NodeOptions o;
   o.scenario = kGenerated / "ZAM_UAPTJunction-1_1_T-1.xml";
   o.method = "cv";
@@ -165,7 +183,7 @@ TEST(Faults, SimulatorWithoutPeersGivesUpWithAMessage) {
   o.result_file = fs::temp_directory_path() / "uap_dds_test_no_peers.json";
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(run_sim_node(o), kNodeFailed);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_LT(seconds_since(t0), 5.0);
   std::ifstream in(o.result_file);
   const nlohmann::json j = nlohmann::json::parse(in);
   const std::string e = j.at("error").get<std::string>();
@@ -173,31 +191,24 @@ TEST(Faults, SimulatorWithoutPeersGivesUpWithAMessage) {
   fs::remove(o.result_file);
 }
 
-TEST(Faults, UnknownMethodIsBadInputForEveryNode) {
+TEST_F(Faults, UnknownMethodIsBadInputForEveryNode) {
   LaunchRequest req = request(kGenerated / "ZAM_UAPTJunction-1_1_T-1.xml", "no_such_method", 179);
   const auto t0 = std::chrono::steady_clock::now();
   const LaunchResult r = launch(req);
   for (const auto& n : r.nodes) EXPECT_TRUE(n.exited && n.exit_code == kNodeBadInput) << describe(r);
   EXPECT_NE(r.error.find("unknown method 'no_such_method'"), std::string::npos) << r.error;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);
+  EXPECT_LT(seconds_since(t0), 20.0);
 }
 
-TEST(Faults, BadInputOfTheSimulatorAloneDoesNotKeepTheOthersWaiting) {
+TEST_F(Faults, BadInputOfTheSimulatorAloneDoesNotKeepTheOthersWaiting) {
   LaunchRequest req = request(kGenerated / "ZAM_UAPTJunction-1_1_T-1.xml", "cv", 170, "no_such_preset");
   const auto t0 = std::chrono::steady_clock::now();
   const LaunchResult r = launch(req);
   ASSERT_EQ(r.nodes.size(), 3U);
   EXPECT_EQ(r.sim_exit(), kNodeBadInput) << describe(r);
   EXPECT_NE(r.error.find("no_such_preset"), std::string::npos) << r.error;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 15.0) << describe(r);
+  EXPECT_LT(seconds_since(t0), 15.0) << describe(r);
 }
-
-// Leftovers of the killed nodes are cleaned by launch(); those of the in-process participant here.
-class CleanSharedMemory : public ::testing::Environment {
- public:
-  void TearDown() override { (void)clean_shared_memory(); }
-};
-const auto* const kClean = ::testing::AddGlobalTestEnvironment(new CleanSharedMemory);
 
 }  // namespace
 }  // namespace uap::dds

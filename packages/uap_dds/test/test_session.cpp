@@ -1,6 +1,7 @@
 // The participants run on loopback / shared memory only (the shipped profile passes the check,
 // anything reaching further is refused), the domain id comes from the environment, and the
 // lock-step endpoints deliver large samples exactly, time out and notice a peer that left.
+#include "clean_shared_memory.hpp"
 #include "uap_dds/convert.hpp"
 #include "uap_dds/launch.hpp"
 #include "uap_dds/msg/uap_msgsPubSubTypes.h"
@@ -168,13 +169,6 @@ TEST(Endpoints, MatchingTimesOutWithoutPeer) {
   EXPECT_EQ(writer.wait_matched(1, 0.5), WaitResult::timeout);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3.0);
 }
-
-// Shared-memory files of the participants above go once the suite is done.
-class CleanSharedMemory : public ::testing::Environment {
- public:
-  void TearDown() override { (void)clean_shared_memory(); }
-};
-const auto* const kClean = ::testing::AddGlobalTestEnvironment(new CleanSharedMemory);
 
 }  // namespace
 }  // namespace uap::dds

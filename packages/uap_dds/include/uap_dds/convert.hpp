@@ -24,6 +24,9 @@ class MessageError : public std::runtime_error {
 [[nodiscard]] uap_msgs::VehicleState to_msg(const core::State& s);
 [[nodiscard]] core::State from_msg(const uap_msgs::VehicleState& m);
 
+[[nodiscard]] uap_msgs::ObservedSample to_msg(const core::ObservedSample& s);
+[[nodiscard]] core::ObservedSample from_msg(const uap_msgs::ObservedSample& m);
+
 [[nodiscard]] uap_msgs::ObservedObstacle to_msg(const core::ObservedObstacle& o);
 [[nodiscard]] core::ObservedObstacle from_msg(const uap_msgs::ObservedObstacle& m);
 

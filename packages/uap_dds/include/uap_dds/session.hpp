@@ -16,6 +16,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -27,6 +28,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace uap::dds {
 
@@ -99,35 +101,26 @@ class Session {
 namespace detail {
 using Clock = std::chrono::steady_clock;
 inline constexpr std::chrono::milliseconds kStopPoll{50};
-}  // namespace detail
 
-/// A typed writer. `Msg` is a generated IDL type, `PubSub` its generated TopicDataType.
-template <class Msg, class PubSub>
-class Writer : public fdds::DataWriterListener {
+/// The time point `timeout_s` from now.
+inline Clock::time_point deadline(double timeout_s) {
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+}
+
+/// What writers and readers share: the count of matched peers (their listener reports it) and
+/// waiting on it. Every wait gives up at its deadline or on a stop request.
+class Matching {
  public:
-  Writer(Session& session, const std::string& topic_name) : session_(session) {
-    fdds::Topic* t = session.topic(topic_name, fdds::TypeSupport(new PubSub()));
-    writer_ = session.publisher()->create_datawriter(t, lockstep_writer_qos(), this);
-    if (writer_ == nullptr) throw DdsError("cannot create the writer of topic " + topic_name);
-    topic_ = topic_name;
-  }
-  ~Writer() override {
-    if (writer_ != nullptr) {
-      writer_->set_listener(nullptr);
-      session_.publisher()->delete_datawriter(writer_);
-    }
-  }
-  Writer(const Writer&) = delete;
-  Writer& operator=(const Writer&) = delete;
+  Matching() = default;
+  Matching(const Matching&) = delete;
+  Matching& operator=(const Matching&) = delete;
 
-  /// Waits until `n` readers have matched (writer side: from then on delivery is reliable).
+  /// Waits until `n` peers have matched (writer side: from then on delivery is reliable).
   [[nodiscard]] WaitResult wait_matched(int n, double timeout_s) {
     std::unique_lock<std::mutex> lk(mutex_);
-    const auto until = detail::Clock::now() + std::chrono::duration_cast<detail::Clock::duration>(std::chrono::duration<double>(timeout_s));
+    const auto until = deadline(timeout_s);
     while (matched_ < n) {
-      if (stop_requested()) return WaitResult::stopped;
-      if (detail::Clock::now() >= until) return WaitResult::timeout;
-      cv_.wait_until(lk, std::min(until, detail::Clock::now() + detail::kStopPoll));
+      if (const auto r = pause(lk, until)) return *r;
     }
     return WaitResult::received;
   }
@@ -135,11 +128,90 @@ class Writer : public fdds::DataWriterListener {
     std::lock_guard<std::mutex> lk(mutex_);
     return matched_;
   }
-  /// True when a reader had matched and all have gone since (a killed peer).
+  /// True when a peer had matched and all have gone since (a killed peer).
   [[nodiscard]] bool peer_gone() const {
     std::lock_guard<std::mutex> lk(mutex_);
-    return ever_matched_ && matched_ == 0;
+    return gone();
   }
+
+ protected:
+  ~Matching() = default;
+
+  /// What the listener heard: `count` peers match now.
+  void set_matched(int count) {
+    {
+      std::lock_guard<std::mutex> lk(mutex_);
+      matched_ = count;
+      if (matched_ > 0) ever_matched_ = true;
+    }
+    cv_.notify_all();
+  }
+  /// peer_gone() with mutex_ held.
+  [[nodiscard]] bool gone() const { return ever_matched_ && matched_ == 0; }
+  /// One turn of a wait holding `lk` on mutex_: stopped or past `until` (returned), else sleeps
+  /// until notified or the next look at the stop flag.
+  [[nodiscard]] std::optional<WaitResult> pause(std::unique_lock<std::mutex>& lk, Clock::time_point until) {
+    if (stop_requested()) return WaitResult::stopped;
+    if (Clock::now() >= until) return WaitResult::timeout;
+    cv_.wait_until(lk, std::min(until, Clock::now() + kStopPoll));
+    return std::nullopt;
+  }
+
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+
+ private:
+  int matched_ = 0;
+  bool ever_matched_ = false;
+};
+
+/// A DataWriter or DataReader of a session, owned: created on its topic with the lock-step QoS
+/// and the listener, deleted (listener detached first) with this. Throws DdsError.
+template <class Entity>
+class Endpoint {
+  static constexpr bool kWriter = std::is_same_v<Entity, fdds::DataWriter>;
+
+ public:
+  using Listener = std::conditional_t<kWriter, fdds::DataWriterListener, fdds::DataReaderListener>;
+
+  Endpoint(Session& session, const std::string& topic_name, fdds::TypeSupport type, Listener* listener)
+      : session_(session) {
+    fdds::Topic* t = session.topic(topic_name, type);
+    if constexpr (kWriter) {
+      entity_ = session.publisher()->create_datawriter(t, lockstep_writer_qos(), listener);
+    } else {
+      entity_ = session.subscriber()->create_datareader(t, lockstep_reader_qos(), listener);
+    }
+    if (entity_ == nullptr) {
+      throw DdsError(std::string("cannot create the ") + (kWriter ? "writer" : "reader") + " of topic " + topic_name);
+    }
+  }
+  ~Endpoint() {
+    entity_->set_listener(nullptr);
+    if constexpr (kWriter) {
+      session_.publisher()->delete_datawriter(entity_);
+    } else {
+      session_.subscriber()->delete_datareader(entity_);
+    }
+  }
+  Endpoint(const Endpoint&) = delete;
+  Endpoint& operator=(const Endpoint&) = delete;
+
+  Entity* operator->() const { return entity_; }
+
+ private:
+  Session& session_;
+  Entity* entity_ = nullptr;
+};
+}  // namespace detail
+
+/// A typed writer. `Msg` is a generated IDL type, `PubSub` its generated TopicDataType.
+template <class Msg, class PubSub>
+class Writer : public fdds::DataWriterListener, public detail::Matching {
+ public:
+  Writer(Session& session, const std::string& topic_name)
+      : topic_(topic_name), writer_(session, topic_name, fdds::TypeSupport(new PubSub()), this) {}
+
   /// Throws DdsError when Fast DDS refuses the sample.
   void write(Msg& msg) {
     if (!writer_->write(&msg)) throw DdsError("cannot write a sample on topic " + topic_);
@@ -151,59 +223,26 @@ class Writer : public fdds::DataWriterListener {
   }
 
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& info) override {
-    {
-      std::lock_guard<std::mutex> lk(mutex_);
-      matched_ = info.current_count;
-      if (matched_ > 0) ever_matched_ = true;
-    }
-    cv_.notify_all();
+    set_matched(info.current_count);
   }
 
  private:
-  Session& session_;
-  fdds::DataWriter* writer_ = nullptr;
   std::string topic_;
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
-  int matched_ = 0;
-  bool ever_matched_ = false;
+  detail::Endpoint<fdds::DataWriter> writer_;  // last: its listener (this) needs everything above
 };
 
 /// A typed reader: samples queue up (a few, keep-last 1 on the wire) until a wait takes them.
 template <class Msg, class PubSub>
-class Reader : public fdds::DataReaderListener {
+class Reader : public fdds::DataReaderListener, public detail::Matching {
  public:
-  Reader(Session& session, const std::string& topic_name) : session_(session) {
-    fdds::Topic* t = session.topic(topic_name, fdds::TypeSupport(new PubSub()));
-    reader_ = session.subscriber()->create_datareader(t, lockstep_reader_qos(), this);
-    if (reader_ == nullptr) throw DdsError("cannot create the reader of topic " + topic_name);
-  }
-  ~Reader() override {
-    if (reader_ != nullptr) {
-      reader_->set_listener(nullptr);
-      session_.subscriber()->delete_datareader(reader_);
-    }
-  }
-  Reader(const Reader&) = delete;
-  Reader& operator=(const Reader&) = delete;
-
-  /// Waits until `n` writers have matched.
-  [[nodiscard]] WaitResult wait_matched(int n, double timeout_s) {
-    std::unique_lock<std::mutex> lk(mutex_);
-    const auto until = deadline(timeout_s);
-    while (matched_ < n) {
-      if (stop_requested()) return WaitResult::stopped;
-      if (detail::Clock::now() >= until) return WaitResult::timeout;
-      cv_.wait_until(lk, std::min(until, detail::Clock::now() + detail::kStopPoll));
-    }
-    return WaitResult::received;
-  }
+  Reader(Session& session, const std::string& topic_name)
+      : reader_(session, topic_name, fdds::TypeSupport(new PubSub()), this) {}
 
   /// Takes queued samples until one is `accept`ed (older ones are dropped; each still becomes
   /// latest()). Returns peer_gone at once when every writer has gone and nothing is queued.
   [[nodiscard]] WaitResult wait(const std::function<bool(const Msg&)>& accept, double timeout_s, Msg& out) {
     std::unique_lock<std::mutex> lk(mutex_);
-    const auto until = deadline(timeout_s);
+    const auto until = detail::deadline(timeout_s);
     for (;;) {
       while (!queue_.empty()) {
         Msg m = std::move(queue_.front());
@@ -213,20 +252,14 @@ class Reader : public fdds::DataReaderListener {
           return WaitResult::received;
         }
       }
-      if (ever_matched_ && matched_ == 0) return WaitResult::peer_gone;
-      if (stop_requested()) return WaitResult::stopped;
-      if (detail::Clock::now() >= until) return WaitResult::timeout;
-      cv_.wait_until(lk, std::min(until, detail::Clock::now() + detail::kStopPoll));
+      if (gone()) return WaitResult::peer_gone;
+      if (const auto r = pause(lk, until)) return *r;
     }
   }
   /// The most recent sample received, taken or not.
   [[nodiscard]] std::optional<Msg> latest() const {
     std::lock_guard<std::mutex> lk(mutex_);
     return latest_;
-  }
-  [[nodiscard]] bool peer_gone() const {
-    std::lock_guard<std::mutex> lk(mutex_);
-    return ever_matched_ && matched_ == 0;
   }
 
   void on_data_available(fdds::DataReader* reader) override {
@@ -244,28 +277,14 @@ class Reader : public fdds::DataReaderListener {
     }
   }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& info) override {
-    {
-      std::lock_guard<std::mutex> lk(mutex_);
-      matched_ = info.current_count;
-      if (matched_ > 0) ever_matched_ = true;
-    }
-    cv_.notify_all();
+    set_matched(info.current_count);
   }
 
  private:
   static constexpr std::size_t kMaxQueue = 8;
-  static detail::Clock::time_point deadline(double timeout_s) {
-    return detail::Clock::now() +
-           std::chrono::duration_cast<detail::Clock::duration>(std::chrono::duration<double>(timeout_s));
-  }
-  Session& session_;
-  fdds::DataReader* reader_ = nullptr;
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
   std::deque<Msg> queue_;
   std::optional<Msg> latest_;
-  int matched_ = 0;
-  bool ever_matched_ = false;
+  detail::Endpoint<fdds::DataReader> reader_;  // last: its listener (this) needs everything above
 };
 
 }  // namespace uap::dds
