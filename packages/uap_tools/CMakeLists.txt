@@ -20,7 +20,7 @@ find_package(nlohmann_json REQUIRED)
 # The commands as a library, so tests call them in-process as well as through the binary.
 add_library(uap_cli STATIC
   src/cmd_scenario.cpp src/cmd_sim.cpp src/cmd_risk.cpp src/cmd_dds.cpp src/cmd_prediction.cpp src/info.cpp
-  src/samples.cpp)
+  src/samples.cpp src/subcommand.cpp)
 target_include_directories(uap_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(uap_cli PRIVATE ${UAP_WARNINGS})
 target_link_libraries(uap_cli PUBLIC uap_dds::uap_dds uap_experiments::uap_experiments uap_viz::uap_viz

@@ -2,15 +2,17 @@
 // (uap_sim_node, uap_prediction_node, uap_planner_node from uap_dds). Prints the same outcome line
 // and JSON as `uap run`, plus what the middleware did (aged predictions, trajectory timeouts).
 #include "commands.hpp"
+#include "subcommand.hpp"
 
 #include "uap_dds/launch.hpp"
+#include "uap_dds/nodes.hpp"
 #include "uap_dds/session.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <filesystem>
 #include <iostream>
-#include <memory>
 #include <string>
 
 namespace uap::tools {
@@ -26,10 +28,28 @@ struct DdsRunArgs {
   std::string methods_file;
   std::string domain;
   std::string config;
-  double startup_s = -1, prediction_deadline_s = -1, trajectory_deadline_s = -1, idle_s = -1;
+  double startup_s = -1, prediction_deadline_s = -1, trajectory_deadline_s = -1, idle_s = -1;  ///< -1: not given
   bool json = false;
   bool verbose = false;
 };
+
+/// The timeout options: each one given replaces its field of the timeouts (from --config, else the defaults).
+struct TimeoutOption {
+  const char* flag;
+  double DdsRunArgs::*given;
+  double dds::NodeTimeouts::*field;
+  const char* help;
+};
+
+constexpr std::array<TimeoutOption, 4> kTimeoutOptions{{
+    {"--startup-timeout", &DdsRunArgs::startup_s, &dds::NodeTimeouts::startup_s, "seconds for the three processes to connect [20]"},
+    {"--prediction-deadline", &DdsRunArgs::prediction_deadline_s, &dds::NodeTimeouts::prediction_deadline_s,
+     "planner: seconds to wait for a cycle's prediction before planning with the last one, aged [5]"},
+    {"--trajectory-deadline", &DdsRunArgs::trajectory_deadline_s, &dds::NodeTimeouts::trajectory_deadline_s,
+     "simulator: seconds to wait for a cycle's trajectory before emergency braking [20]"},
+    {"--idle-timeout", &DdsRunArgs::idle_s, &dds::NodeTimeouts::idle_s,
+     "predictor / planner: seconds to wait for the next observation [60]"},
+}};
 
 int run_dds(const DdsRunArgs& a) {
   dds::LaunchRequest req;
@@ -45,13 +65,11 @@ int run_dds(const DdsRunArgs& a) {
       req.options.timeouts = dds::load_timeouts(a.config);
       req.timeouts_file = a.config;
     }
-    for (auto [v, field, flag] : {std::tuple{a.startup_s, &req.options.timeouts.startup_s, "--startup-timeout"},
-                                  std::tuple{a.prediction_deadline_s, &req.options.timeouts.prediction_deadline_s, "--prediction-deadline"},
-                                  std::tuple{a.trajectory_deadline_s, &req.options.timeouts.trajectory_deadline_s, "--trajectory-deadline"},
-                                  std::tuple{a.idle_s, &req.options.timeouts.idle_s, "--idle-timeout"}}) {
+    for (const TimeoutOption& t : kTimeoutOptions) {
+      const double v = a.*t.given;
       if (v == -1) continue;
-      if (!(v > 0)) throw std::invalid_argument(std::string(flag) + " must be > 0 s");
-      *field = v;
+      if (!(v > 0)) throw std::invalid_argument(std::string(t.flag) + " must be > 0 s");
+      req.options.timeouts.*t.field = v;
     }
     req.verbose = a.verbose;
   } catch (const std::exception& e) {
@@ -92,24 +110,19 @@ int run_dds(const DdsRunArgs& a) {
 }  // namespace
 
 void add_dds_commands(CLI::App& app, std::vector<Command>& out) {
-  auto a = std::make_shared<DdsRunArgs>();
-  auto* c = app.add_subcommand("dds-run",
-                               "run one scenario in closed loop as three processes over Fast DDS (simulator, predictor, "
-                               "planner); same output as `uap run`");
-  c->add_option("FILE", a->file, "CommonRoad scenario")->required();
-  c->add_option("--method", a->method, "method name from scenarios/experiments/methods.yaml")->required();
-  c->add_option("--planner", a->planner, "planner type (sampling|refined), for methods that take one");
-  c->add_option("--perception", a->perception, "perception preset (default ideal)");
-  c->add_option("--methods", a->methods_file, "methods file (default scenarios/experiments/methods.yaml)");
+  const auto [c, a] = add_command(app, out, "dds-run",
+                                  "run one scenario in closed loop as three processes over Fast DDS (simulator, predictor, "
+                                  "planner); same output as `uap run`", run_dds);
+  add_scenario_option(*c, a->file);
+  add_method_option(*c, a->method);
+  add_planner_option(*c, a->planner);
+  add_perception_option(*c, a->perception);
+  add_methods_file_option(*c, a->methods_file);
   c->add_option("--domain", a->domain, "DDS domain id [0, 232] (default $UAP_DDS_DOMAIN, then $ROS_DOMAIN_ID, then 0)");
   c->add_option("--config", a->config, "timeouts YAML (packages/uap_dds/config/dds.yaml)");
-  c->add_option("--startup-timeout", a->startup_s, "seconds for the three processes to connect [20]");
-  c->add_option("--prediction-deadline", a->prediction_deadline_s, "planner: seconds to wait for a cycle's prediction before planning with the last one, aged [5]");
-  c->add_option("--trajectory-deadline", a->trajectory_deadline_s, "simulator: seconds to wait for a cycle's trajectory before emergency braking [20]");
-  c->add_option("--idle-timeout", a->idle_s, "predictor / planner: seconds to wait for the next observation [60]");
+  for (const TimeoutOption& t : kTimeoutOptions) c->add_option(t.flag, a->*t.given, t.help);
   c->add_flag("--json", a->json, "print the per-step log as JSON lines, then the outcome (and the dds counters)");
   c->add_flag("--verbose", a->verbose, "the nodes log every cycle on stderr");
-  out.push_back({c, [a] { return run_dds(*a); }});
 }
 
 }  // namespace uap::tools

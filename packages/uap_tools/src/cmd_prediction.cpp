@@ -2,6 +2,7 @@
 // members (and whole models) in parallel worker processes, one LibTorch thread each (TOOLCHAIN §3);
 // the workers report progress over pipes and the parent draws one bar with loss and ETA.
 #include "commands.hpp"
+#include "subcommand.hpp"
 
 #include "uap_core/atomic_file.hpp"
 #include "uap_prediction/constant_velocity.hpp"
@@ -138,7 +139,7 @@ std::string member_label(const ModelJob& j, int m) {
 }
 
 int run_train(const TrainArgs& a) {
-  try {
+  return run_command("train", [&] {
     if (a.jobs < 1) throw std::invalid_argument("--jobs must be >= 1");
     std::vector<ModelJob> jobs;
     const fs::path out_root = a.out.empty() ? default_models_dir() : fs::path(a.out);
@@ -342,10 +343,7 @@ int run_train(const TrainArgs& a) {
     std::cout << "trained " << (tasks.size() - static_cast<std::size_t>(failures)) << " of " << tasks.size() << " member(s) in "
               << fmt(secs, 1) << " s into " << out_root.string() << (failures > 0 ? " (with failures)" : "") << "\n";
     return failures > 0 ? kFailed : kOk;
-  } catch (const std::exception& e) {
-    std::cerr << "uap train: " << e.what() << "\n";
-    return kBadInput;
-  }
+  });
 }
 
 // ------------------------------------------------------------------ eval-prediction
@@ -369,7 +367,7 @@ nlohmann::json metrics_json(const pr::PredictionMetrics& m) {
 }
 
 int run_eval_prediction(const EvalArgs& a) {
-  try {
+  return run_command("eval-prediction", [&] {
     const std::vector<fs::path> files = pr::resolve_scenarios(a.scenarios);
     struct Row {
       std::string name;
@@ -474,13 +472,7 @@ int run_eval_prediction(const EvalArgs& a) {
                  "members x modes as one mixture; in1s/in2s: ground truth inside the 1/2-sigma ellipse (Gaussian: 0.393/0.865); "
                  "H(w): mode-weight entropy [nats]\n";
     return kOk;
-  } catch (const pr::ModelError& e) {
-    std::cerr << "uap eval-prediction: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "uap eval-prediction: " << e.what() << "\n";
-    return kBadInput;
-  }
+  });
 }
 
 // ------------------------------------------------------------------ calibrate
@@ -498,7 +490,7 @@ struct CalibrateArgs {
 // sigma scales 0.30 .. 1.60 (relative to the model's current scale) and write the best into
 // model.yaml's `calibration:` section, which NetworkPredictor applies.
 int run_calibrate(const CalibrateArgs& a) {
-  try {
+  return run_command("calibrate", [&] {
     std::vector<double> grid;
     for (int i = 30; i <= 160; ++i) grid.push_back(i / 100.0);
     std::cout << std::left << std::setw(22) << "model" << std::right << std::setw(10) << "scale" << std::setw(10) << "new"
@@ -560,29 +552,25 @@ int run_calibrate(const CalibrateArgs& a) {
     }
     if (a.dry_run) std::cout << "(dry run: no model.yaml written)\n";
     return failures > 0 ? kBadInput : kOk;
-  } catch (const std::exception& e) {
-    std::cerr << "uap calibrate: " << e.what() << "\n";
-    return kBadInput;
-  }
+  });
 }
 
 }  // namespace
 
 void add_prediction_commands(CLI::App& app, std::vector<Command>& out, const std::string& command_line) {
-  auto t = std::make_shared<TrainArgs>();
+  const auto [train, t] =
+      add_command(app, out, "train", "train prediction models (single networks or deep ensembles); resumable", run_train);
   t->command_line = command_line;
-  auto* train = app.add_subcommand("train", "train prediction models (single networks or deep ensembles); resumable");
   train->add_option("--config", t->configs,
                     "model config(s) (YAML, packages/uap_prediction/config/models/*.yaml); repeat for several, trained in order")
       ->required();
   train->add_option("--out", t->out, "root folder for the models (default packages/uap_prediction/models); model = OUT/<name>");
   train->add_option("--data", t->data, "scenario folder made by `uap generate` (overrides data.scenarios of the configs)");
-  train->add_option("--jobs", t->jobs, "worker processes, one member each (default 1)");
+  add_jobs_option(*train, t->jobs, "worker processes, one member each (default 1)");
   train->add_flag("--quiet", t->quiet, "no progress output");
-  out.push_back({train, [t] { return run_train(*t); }});
 
-  auto e = std::make_shared<EvalArgs>();
-  auto* ev = app.add_subcommand("eval-prediction", "prediction metrics (Table 1, calibration, mode entropy) for CV and models");
+  const auto [ev, e] = add_command(app, out, "eval-prediction",
+                                   "prediction metrics (Table 1, calibration, mode entropy) for CV and models", run_eval_prediction);
   ev->add_option("--model", e->models, "model folder(s) (model.yaml + member_*/weights.pt); repeat or comma-separate")
       ->delimiter(',');
   ev->add_option("--scenarios", e->scenarios, "folder of scenarios, DIR:train|validation|test, or a list file")->required();
@@ -594,19 +582,17 @@ void add_prediction_commands(CLI::App& app, std::vector<Command>& out, const std
   ev->add_option("--save", e->save_label, "also write each model's row to MODEL/metrics/<LABEL>.json");
   ev->add_flag("--json", e->json, "print JSON (keys: docs/cli.md)");
   ev->add_flag("--quiet", e->quiet, "no progress output");
-  out.push_back({ev, [e] { return run_eval_prediction(*e); }});
 
-  auto c = std::make_shared<CalibrateArgs>();
+  const auto [cal, c] = add_command(
+      app, out, "calibrate",
+      "fit each model's sigma scale on the validation split (temperature scaling) and record it in model.yaml", run_calibrate);
   c->command_line = command_line;
-  auto* cal = app.add_subcommand("calibrate",
-                                 "fit each model's sigma scale on the validation split (temperature scaling) and record it in model.yaml");
   cal->add_option("--model", c->models, "model folder(s); repeat or comma-separate")->delimiter(',')->required();
   cal->add_option("--scenarios", c->scenarios, "scenarios to fit on (default: the model's data.scenarios, validation split)");
   cal->add_option("--stride", c->stride, "evaluate every this many steps (default 20)");
   cal->add_option("--max-samples-per-scenario", c->max_per_scenario, "cap per scenario file (default none)");
   cal->add_flag("--dry-run", c->dry_run, "print the fit, write nothing");
   cal->add_flag("--quiet", c->quiet, "no progress output");
-  out.push_back({cal, [c] { return run_calibrate(*c); }});
 }
 
 }  // namespace uap::tools

@@ -1,6 +1,7 @@
 // `uap risk [--json] FILE|-`: every risk model of uap_risk on one JSON case (schema in
 // packages/uap_risk/README.md), as JSON or as a readable table.
 #include "commands.hpp"
+#include "subcommand.hpp"
 
 #include "uap_risk/risk_case.hpp"
 #include "uap_risk/risk_models.hpp"
@@ -11,7 +12,6 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -111,12 +111,12 @@ int run_risk(const RiskArgs& a) {
 }  // namespace
 
 void add_risk_commands(CLI::App& app, std::vector<Command>& out) {
-  auto args = std::make_shared<RiskArgs>();
-  auto* risk = app.add_subcommand("risk", "every risk model and preliminary check on one JSON case (ego, obstacles, "
-                                          "PredictionSet; schema in packages/uap_risk/README.md)");
+  const auto [risk, args] = add_command(
+      app, out, "risk",
+      "every risk model and preliminary check on one JSON case (ego, obstacles, PredictionSet; schema in packages/uap_risk/README.md)",
+      run_risk);
   risk->add_option("FILE", args->file, "the case as JSON, or - for stdin")->required();
   risk->add_flag("--json", args->json, "print every model's numbers as JSON (keys in docs/cli.md) instead of a table");
-  out.push_back({risk, [args] { return run_risk(*args); }});
 }
 
 }  // namespace uap::tools

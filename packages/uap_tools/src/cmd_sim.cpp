@@ -1,5 +1,6 @@
 // `uap generate`, `uap run`, `uap evaluate`, `uap merge-results` (DESIGN §11), over uap_sim.
 #include "commands.hpp"
+#include "subcommand.hpp"
 
 #include "uap_scenario/io.hpp"
 #include "uap_experiments/cases.hpp"
@@ -19,7 +20,6 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <memory>
 #include <set>
 #include <sstream>
 #include <string>
@@ -51,7 +51,7 @@ struct GenerateArgs {
 };
 
 int run_generate(const GenerateArgs& a) {
-  try {
+  return run_command("generate", [&] {
     generator::DatasetRequest req;
     req.out = a.out;
     req.seed = a.seed;
@@ -79,10 +79,7 @@ int run_generate(const GenerateArgs& a) {
               << ", test " << per_split["test"] << "; " << rare
               << " with rare behaviours (manifest.csv)\n";
     return kOk;
-  } catch (const std::exception& e) {
-    std::cerr << "uap generate: " << e.what() << "\n";
-    return kBadInput;
-  }
+  });
 }
 
 // ------------------------------------------------------------------ run
@@ -100,29 +97,22 @@ struct RunArgs {
 };
 
 int run_run(const RunArgs& a) {
-  sim::MethodSpec method;
-  sim::PerceptionConfig perception;
-  try {
+  return run_command("run", [&] {
     const auto reg = sim::MethodRegistry::load(a.methods_file.empty() ? sim::MethodRegistry::default_file() : fs::path(a.methods_file));
-    method = reg.spec(a.method);
+    sim::MethodSpec method = reg.spec(a.method);
     if (!a.lattice.empty()) method.params["lattice"] = a.lattice;
-    perception = sim::perception_preset(a.perception);
+    const sim::PerceptionConfig perception = sim::perception_preset(a.perception);
     if (!fs::exists(a.file)) throw std::runtime_error(a.file + ": no such file");
-  } catch (const std::exception& e) {
-    std::cerr << "uap run: " << e.what() << "\n";
-    return kBadInput;
-  }
-  sim::SimulationResult full;
-  const viz::RunRenderOptions defaults;
-  const experiments::ScenarioResult r = experiments::evaluate_one(a.file, method, a.planner, perception, nullptr, &full, {},
-                                                  a.render.empty() ? 0 : defaults.frame_every_steps, nullptr,
-                                                  a.planning_problem);
-  if (r.outcome == "error" || r.outcome == "skipped") {
-    std::cerr << "uap run: " << r.error << "\n";
-    return kBadInput;
-  }
-  const nlohmann::json outcome = experiments::outcome_json(a.file, r);
-  try {
+    sim::SimulationResult full;
+    const viz::RunRenderOptions defaults;
+    const experiments::ScenarioResult r = experiments::evaluate_one(a.file, method, a.planner, perception, nullptr, &full, {},
+                                                    a.render.empty() ? 0 : defaults.frame_every_steps, nullptr,
+                                                    a.planning_problem);
+    if (r.outcome == "error" || r.outcome == "skipped") {
+      std::cerr << "uap run: " << r.error << "\n";
+      return kBadInput;
+    }
+    const nlohmann::json outcome = experiments::outcome_json(a.file, r);
     if (!a.solution.empty()) {
       const auto sc = scenario::read_scenario(a.file);
       generator::Solution sol;
@@ -148,17 +138,14 @@ int run_run(const RunArgs& a) {
       const auto files = viz::render_run(sc, full, a.render, ro);
       if (!a.json) std::cout << "wrote " << a.render << "/steps.jsonl and " << files.size() << " pictures\n";
     }
-  } catch (const std::exception& e) {
-    std::cerr << "uap run: " << e.what() << "\n";
-    return kBadInput;
-  }
-  if (a.json) {
-    for (const auto& s : full.steps) std::cout << experiments::step_json(s).dump() << "\n";
-    std::cout << nlohmann::json{{"outcome", outcome}}.dump() << "\n";
-  } else {
-    std::cout << outcome_text(outcome);
-  }
-  return kOk;
+    if (a.json) {
+      for (const auto& s : full.steps) std::cout << experiments::step_json(s).dump() << "\n";
+      std::cout << nlohmann::json{{"outcome", outcome}}.dump() << "\n";
+    } else {
+      std::cout << outcome_text(outcome);
+    }
+    return kOk;
+  });
 }
 
 // ------------------------------------------------------------------ compare
@@ -173,7 +160,7 @@ struct CompareArgs {
 };
 
 int run_compare(const CompareArgs& a) {
-  try {
+  return run_command("compare", [&] {
     experiments::CaseRequest q;
     q.scenario = a.file;
     q.perception = a.perception;
@@ -197,10 +184,7 @@ int run_compare(const CompareArgs& a) {
       std::cout << "\n";
     }
     return kOk;
-  } catch (const std::exception& e) {
-    std::cerr << "uap compare: " << e.what() << "\n";
-    return kBadInput;
-  }
+  });
 }
 
 // ------------------------------------------------------------------ evaluate / merge
@@ -230,8 +214,8 @@ void print_summary(const std::vector<experiments::Summary>& s, bool json) {
 }
 
 int run_evaluate(const EvaluateArgs& a) {
-  experiments::EvaluationRequest req;
-  try {
+  return run_command("evaluate", [&] {
+    experiments::EvaluationRequest req;
     req.scenarios = experiments::list_scenarios(a.scenarios);
     std::vector<std::string> dropped;
     if (!a.keep_duplicates) req.scenarios = experiments::drop_duplicate_benchmarks(req.scenarios, &dropped);
@@ -267,17 +251,20 @@ int run_evaluate(const EvaluateArgs& a) {
       }
     }
     return errors == 0 ? kOk : kFailed;
-  } catch (const std::exception& e) {
-    std::cerr << "uap evaluate: " << e.what() << "\n";
-    return kBadInput;
-  }
+  });
 }
 
-int run_merge(const std::vector<std::string>& dirs, const std::string& out, bool json) {
-  try {
+struct MergeArgs {
+  std::vector<std::string> dirs;
+  std::string out;
+  bool json = false;
+};
+
+int run_merge(const MergeArgs& a) {
+  return run_command("merge-results", [&] {
     std::vector<experiments::ScenarioResult> results;
     std::vector<experiments::StepTime> steps;
-    for (const auto& d : dirs) experiments::read_result_dir(d, results, steps);
+    for (const auto& d : a.dirs) experiments::read_result_dir(d, results, steps);
     std::set<std::tuple<std::string, std::string, std::string, std::string>> seen;
     for (const auto& r : results) {
       if (!seen.insert({r.method, r.planner, r.perception, r.file + "#" + std::to_string(r.planning_problem)}).second) {
@@ -285,14 +272,11 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out, bool
                                  ") is in more than one shard");
       }
     }
-    const auto summaries = experiments::write_result_dir(out, results, steps);
-    print_summary(summaries, json);
-    if (!json) std::cout << "\nmerged " << dirs.size() << " result folders into " << out << "/\n";
+    const auto summaries = experiments::write_result_dir(a.out, results, steps);
+    print_summary(summaries, a.json);
+    if (!a.json) std::cout << "\nmerged " << a.dirs.size() << " result folders into " << a.out << "/\n";
     return kOk;
-  } catch (const std::exception& e) {
-    std::cerr << "uap merge-results: " << e.what() << "\n";
-    return kBadInput;
-  }
+  });
 }
 
 struct ExperimentsArgs {
@@ -307,7 +291,7 @@ struct ExperimentsArgs {
 };
 
 int run_experiments(const ExperimentsArgs& a) {
-  try {
+  return run_command("experiments", [&] {
     const experiments::ExperimentPlan plan = experiments::load_experiment_plan(a.plan);
     experiments::ExperimentOptions o;
     o.out = a.out;
@@ -335,10 +319,7 @@ int run_experiments(const ExperimentsArgs& a) {
                 << "/<case>/\n";
     }
     return kOk;
-  } catch (const std::exception& e) {
-    std::cerr << "uap experiments: " << e.what() << "\n";
-    return kBadInput;
-  }
+  });
 }
 
 }  // namespace
@@ -365,86 +346,76 @@ std::string outcome_text(const nlohmann::json& o) {
 }
 
 void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
-  auto g = std::make_shared<GenerateArgs>();
-  auto* gen = app.add_subcommand("generate", "generate CommonRoad 2020a scenarios with traffic, witness solutions and a 3:1:1 split");
+  const auto [gen, g] = add_command(app, out, "generate",
+                                    "generate CommonRoad 2020a scenarios with traffic, witness solutions and a 3:1:1 split",
+                                    run_generate);
   gen->add_option("--out", g->out, "output folder")->required();
   gen->add_option("--count", g->count, "number of scenarios (required unless --preset)");
   gen->add_option("--seed", g->seed, "dataset seed; the same seed gives the same files");
   gen->add_option("--kinds", g->kinds, "comma list of highway,merge,intersection,tjunction (default: all, round robin)");
   gen->add_option("--preset", g->preset, "'paper': the paper-sized dataset, 2000 scenarios split 3:1:1");
-  gen->add_option("--jobs", g->jobs, "worker processes (default 1)");
+  add_jobs_option(*gen, g->jobs);
   gen->add_option("--config", g->config, "generator parameters (YAML, see packages/uap_generator/config/generator.yaml)");
-  out.push_back({gen, [g] { return run_generate(*g); }});
 
-  auto r = std::make_shared<RunArgs>();
-  auto* run = app.add_subcommand("run", "run one scenario in closed loop; per-step log and pictures");
-  run->add_option("FILE", r->file, "CommonRoad scenario")->required();
-  run->add_option("--method", r->method, "method name from scenarios/experiments/methods.yaml")->required();
-  run->add_option("--planner", r->planner, "planner type (sampling|refined), for methods that take one");
-  run->add_option("--perception", r->perception, "perception preset (ideal, occlusion, noise_0.01, noise_0.1, noise_0.2, occlusion_noise_0.2)");
+  const auto [run, r] = add_command(app, out, "run", "run one scenario in closed loop; per-step log and pictures", run_run);
+  add_scenario_option(*run, r->file);
+  add_method_option(*run, r->method);
+  add_planner_option(*run, r->planner);
+  add_perception_option(*run, r->perception,
+                        "perception preset (ideal, occlusion, noise_0.01, noise_0.1, noise_0.2, occlusion_noise_0.2)");
   run->add_option("--render", r->render, "folder for steps.jsonl, frame_<step>.png and timeseries.png");
-  run->add_option("--methods", r->methods_file, "methods file (default scenarios/experiments/methods.yaml)");
+  add_methods_file_option(*run, r->methods_file);
   run->add_option("--solution", r->solution, "write the driven trajectory as a CommonRoad solution file (KS2:SM1)");
   run->add_option("--planning-problem", r->planning_problem, "planning problem id (default: the first)");
   run->add_option("--lattice", r->lattice, "sampling lattice preset: paper or goal_directed (default: the method's, else paper)");
   run->add_flag("--json", r->json, "print the per-step log as JSON lines, then the outcome");
-  out.push_back({run, [r] { return run_run(*r); }});
 
-  auto c = std::make_shared<CompareArgs>();
-  auto* cmp = app.add_subcommand("compare",
-                                 "run several methods on one scenario: outcome table, speed / risk plots and the driven paths (case figures)");
-  cmp->add_option("FILE", c->file, "CommonRoad scenario")->required();
+  const auto [cmp, c] = add_command(
+      app, out, "compare",
+      "run several methods on one scenario: outcome table, speed / risk plots and the driven paths (case figures)", run_compare);
+  add_scenario_option(*cmp, c->file);
   cmp->add_option("--method", c->methods, "method names, comma separated")->required();
   cmp->add_option("--planner", c->planners, "planner type(s), comma separated (sampling,refined: each method with each)");
-  cmp->add_option("--perception", c->perception, "perception preset (default ideal)");
+  add_perception_option(*cmp, c->perception);
   cmp->add_option("--out", c->out, "folder for timeseries.png, scene.png, case.json, case.md (default out/compare/<scenario>)");
-  cmp->add_option("--methods", c->methods_file, "methods file (default scenarios/experiments/methods.yaml)");
+  add_methods_file_option(*cmp, c->methods_file);
   cmp->add_flag("--json", c->json, "print case.json instead of the table");
-  out.push_back({cmp, [c] { return run_compare(*c); }});
 
-  auto e = std::make_shared<EvaluateArgs>();
-  auto* ev = app.add_subcommand("evaluate", "evaluate scenarios x methods; results.csv, summary.json, summary.md");
+  const auto [ev, e] = add_command(app, out, "evaluate", "evaluate scenarios x methods; results.csv, summary.json, summary.md",
+                                   run_evaluate);
   ev->add_option("--scenarios", e->scenarios, "folder of scenarios or a list file")->required();
   ev->add_option("--method", e->methods, "method name(s), comma separated")->required();
-  ev->add_option("--planner", e->planner, "planner type (sampling|refined), for methods that take one");
-  ev->add_option("--perception", e->perception, "perception preset (default ideal)");
-  ev->add_option("--jobs", e->jobs, "worker processes (default 1)");
+  add_planner_option(*ev, e->planner);
+  add_perception_option(*ev, e->perception);
+  add_jobs_option(*ev, e->jobs);
   ev->add_option("--shard", e->shard, "i/n: evaluate the i-th of n disjoint parts");
   ev->add_option("--out", e->out, "result folder (default out/evaluate)");
-  ev->add_option("--methods", e->methods_file, "methods file (default scenarios/experiments/methods.yaml)");
+  add_methods_file_option(*ev, e->methods_file);
   ev->add_option("--solutions", e->solutions, "folder for every run's CommonRoad solution file");
   ev->add_option("--lattice", e->lattice, "sampling lattice preset for every method: paper or goal_directed (default: the method's, else paper)");
   ev->add_option("--planning-problem", e->planning_problem, "only this planning problem id (default: each as its own row)");
   ev->add_flag("--keep-duplicates", e->keep_duplicates, "keep files whose benchmark ID an earlier file has");
   ev->add_flag("--json", e->json, "print summary.json instead of the table");
   ev->add_flag("--quiet", e->quiet, "no progress bar");
-  out.push_back({ev, [e] { return run_evaluate(*e); }});
 
-  struct MergeArgs {
-    std::vector<std::string> dirs;
-    std::string out;
-    bool json = false;
-  };
-  auto m = std::make_shared<MergeArgs>();
-  auto* mg = app.add_subcommand("merge-results", "combine the result folders of shards");
+  const auto [mg, m] = add_command(app, out, "merge-results", "combine the result folders of shards", run_merge);
   mg->add_option("DIR", m->dirs, "result folders written by uap evaluate --shard")->required();
   mg->add_option("--out", m->out, "merged result folder")->required();
   mg->add_flag("--json", m->json, "print summary.json instead of the table");
-  out.push_back({mg, [m] { return run_merge(m->dirs, m->out, m->json); }});
 
-  auto x = std::make_shared<ExperimentsArgs>();
-  auto* xp = app.add_subcommand("experiments", "run an experiment plan (scenarios/experiments/paper.yaml): every table as Markdown + CSV");
+  const auto [xp, x] = add_command(
+      app, out, "experiments", "run an experiment plan (scenarios/experiments/paper.yaml): every table as Markdown + CSV",
+      run_experiments);
   xp->add_option("FILE", x->plan, "experiment plan (YAML)")->required();
   xp->add_option("--out", x->out, "output folder: cells/, suites/, tables/ (finished cells are reused)")->required();
   xp->add_flag("--quick", x->quick, "a few scenarios per suite and the tables marked quick (CI)");
-  xp->add_option("--jobs", x->jobs, "worker processes (default 1)");
+  add_jobs_option(*xp, x->jobs);
   xp->add_option("--shard", x->shard, "i/n: run the i-th of n disjoint sets of cell groups (tables show what is present)");
   xp->add_option("--suites", x->suites, "run only these suites of the plan (comma-separated; the others count as absent)")
       ->delimiter(',');
   xp->add_flag("--quiet", x->quiet, "no progress bars");
   xp->add_flag("--tables-only", x->tables_only,
                "compute nothing (no cell, Table 1 or case): write the tables from what DIR holds");
-  out.push_back({xp, [x] { return run_experiments(*x); }});
 }
 
 }  // namespace uap::tools

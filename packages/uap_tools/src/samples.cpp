@@ -6,6 +6,7 @@
 #include "uap_scenario/io.hpp"
 
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
 
 namespace uap::tools {
@@ -49,9 +50,12 @@ Lanelet lane(int id, const std::vector<Vec2>& centre) {
   return l;
 }
 
-void link(Scenario& sc, int from, int to) {
-  sc.lanelets.at(from).successors.push_back(to);
-  sc.lanelets.at(to).predecessors.push_back(from);
+/// Each lanelet of `route` is followed by the next one.
+void link(Scenario& sc, std::initializer_list<int> route) {
+  for (auto from = route.begin(), to = from + 1; to < route.end(); ++from, ++to) {
+    sc.lanelets.at(*from).successors.push_back(*to);
+    sc.lanelets.at(*to).predecessors.push_back(*from);
+  }
 }
 
 /// `left` is the left neighbour of `right`. Seen from `left`, `right` is on its right when both
@@ -63,6 +67,14 @@ void neighbours(Scenario& sc, int left, int right, scenario::DrivingDirection di
   } else {
     sc.lanelets.at(left).adjacent_left = scenario::Adjacency{right, dir};
   }
+}
+
+/// Lanelets `right` and `left` side by side, driven the same way: a dashed marking between them.
+void lane_pair(Scenario& sc, int right, const std::vector<Vec2>& right_centre, int left, const std::vector<Vec2>& left_centre) {
+  sc.lanelets[right] = lane(right, right_centre);
+  sc.lanelets[left] = lane(left, left_centre);
+  sc.lanelets[left].right_marking = "dashed";  // lane() dashes the left marking already
+  neighbours(sc, left, right, scenario::DrivingDirection::same);
 }
 
 Scenario base(const std::string& id, const std::vector<std::string>& tags) {
@@ -116,7 +128,8 @@ std::vector<Vec2> concat(std::initializer_list<std::vector<Vec2>> parts) {
   return out;
 }
 
-scenario::PlanningProblem problem(int id, Vec2 pos, double yaw, double v) {
+/// Adds planning problem `id` with the one goal `goal`: the ego starts at `pos`, heading `yaw`, at speed `v`.
+void add_problem(Scenario& sc, int id, Vec2 pos, double yaw, double v, const scenario::GoalState& goal) {
   scenario::PlanningProblem pp;
   pp.id = id;
   pp.initial_state.time_step = 0;
@@ -126,34 +139,27 @@ scenario::PlanningProblem problem(int id, Vec2 pos, double yaw, double v) {
   pp.initial_state.acceleration = 0.0;
   pp.initial_state.yaw_rate = 0.0;
   pp.initial_state.slip_angle = 0.0;
-  return pp;
+  pp.goals.push_back(goal);
+  sc.planning_problems.push_back(pp);
 }
 
 Scenario highway() {
   Scenario sc = base("ZAM_UAPSample-1_1_T-1", {"highway", "multi_lane", "parallel_lanes"});
   // Right lane y = 0 (10, 11), left lane y = 3.5 (20, 21); each split at x = 100.
-  sc.lanelets[10] = lane(10, line({0, 0}, {100, 0}, 10));
-  sc.lanelets[11] = lane(11, line({100, 0}, {200, 0}, 10));
-  sc.lanelets[20] = lane(20, line({0, kLaneWidth}, {100, kLaneWidth}, 10));
-  sc.lanelets[21] = lane(21, line({100, kLaneWidth}, {200, kLaneWidth}, 10));
-  for (int id : {20, 21}) sc.lanelets[id].right_marking = "dashed";
-  for (int id : {10, 11}) sc.lanelets[id].left_marking = "dashed";
-  link(sc, 10, 11);
-  link(sc, 20, 21);
-  neighbours(sc, 20, 10, scenario::DrivingDirection::same);
-  neighbours(sc, 21, 11, scenario::DrivingDirection::same);
+  lane_pair(sc, 10, line({0, 0}, {100, 0}, 10), 20, line({0, kLaneWidth}, {100, kLaneWidth}, 10));
+  lane_pair(sc, 11, line({100, 0}, {200, 0}, 10), 21, line({100, kLaneWidth}, {200, kLaneWidth}, 10));
+  link(sc, {10, 11});
+  link(sc, {20, 21});
   const auto right = line({0, 0}, {200, 0}, 20);
   const auto left = line({0, kLaneWidth}, {200, kLaneWidth}, 20);
   sc.obstacles.push_back(vehicle(100, core::ObstacleType::car, 4.5, 1.8, right, 35.0, 11.0, 100));
   sc.obstacles.push_back(vehicle(101, core::ObstacleType::car, 4.6, 1.9, left, 2.0, 19.0, 100));
   sc.obstacles.push_back(vehicle(102, core::ObstacleType::truck, 12.0, 2.5, right, 90.0, 9.0, 100));
-  auto pp = problem(300, {8.0, 0.0}, 0.0, 15.0);
   scenario::GoalState g;
   g.time_step = {40, 110};
   g.position = scenario::GoalPosition{{scenario::Rectangle{20.0, 7.0, 0.0, Vec2(175.0, kLaneWidth / 2)}}, {}};
   g.velocity = scenario::RealInterval{0.0, 30.0};
-  pp.goals.push_back(g);
-  sc.planning_problems.push_back(pp);
+  add_problem(sc, 300, {8.0, 0.0}, 0.0, 15.0, g);
   return sc;
 }
 
@@ -162,16 +168,10 @@ Scenario curve() {
   constexpr double r = 60.0;
   const double half_pi = std::numbers::pi / 2;
   // Straight 40 m along x, then a left-hand quarter circle of radius 60 m (right lane).
-  sc.lanelets[1] = lane(1, line({-40, 0}, {0, 0}, 8));
-  sc.lanelets[2] = lane(2, line({-40, kLaneWidth}, {0, kLaneWidth}, 8));
-  sc.lanelets[3] = lane(3, arc({0, r}, r, -half_pi, 0.0, 24));
-  sc.lanelets[4] = lane(4, arc({0, r}, r - kLaneWidth, -half_pi, 0.0, 24));
-  for (int id : {2, 4}) sc.lanelets[id].right_marking = "dashed";
-  for (int id : {1, 3}) sc.lanelets[id].left_marking = "dashed";
-  link(sc, 1, 3);
-  link(sc, 2, 4);
-  neighbours(sc, 2, 1, scenario::DrivingDirection::same);
-  neighbours(sc, 4, 3, scenario::DrivingDirection::same);
+  lane_pair(sc, 1, line({-40, 0}, {0, 0}, 8), 2, line({-40, kLaneWidth}, {0, kLaneWidth}, 8));
+  lane_pair(sc, 3, arc({0, r}, r, -half_pi, 0.0, 24), 4, arc({0, r}, r - kLaneWidth, -half_pi, 0.0, 24));
+  link(sc, {1, 3});
+  link(sc, {2, 4});
   const auto right = concat({line({-40, 0}, {0, 0}, 8), arc({0, r}, r, -half_pi, 0.0, 48)});
   sc.obstacles.push_back(vehicle(110, core::ObstacleType::car, 4.3, 1.8, right, 28.0, 9.0, 120));
   // A broken-down car on the right lane's shoulder near the end of the curve.
@@ -185,12 +185,10 @@ Scenario curve() {
   ps.orientation = half_pi;
   parked.initial_state = ps;
   sc.obstacles.push_back(parked);
-  auto pp = problem(310, {-35.0, 0.0}, 0.0, 10.0);
   scenario::GoalState g;
   g.time_step = {50, 150};
   g.position = scenario::GoalPosition{{}, {4}};
-  pp.goals.push_back(g);
-  sc.planning_problems.push_back(pp);
+  add_problem(sc, 310, {-35.0, 0.0}, 0.0, 10.0, g);
   return sc;
 }
 
@@ -219,18 +217,13 @@ Scenario tjunction() {
     if (id >= 52 || id == 31 || id == 41) l.types = {"intersection"};
     l.left_marking = "solid";
   }
-  link(sc, 30, 31);
-  link(sc, 31, 32);
-  link(sc, 40, 41);
-  link(sc, 41, 42);
-  link(sc, 30, 54);
-  link(sc, 54, 50);
-  link(sc, 40, 55);
-  link(sc, 55, 50);
-  link(sc, 51, 52);
-  link(sc, 52, 42);
-  link(sc, 51, 53);
-  link(sc, 53, 32);
+  // Straight on along the main road both ways, then the four turns.
+  link(sc, {30, 31, 32});
+  link(sc, {40, 41, 42});
+  link(sc, {30, 54, 50});
+  link(sc, {40, 55, 50});
+  link(sc, {51, 52, 42});
+  link(sc, {51, 53, 32});
   neighbours(sc, 42, 30, scenario::DrivingDirection::opposite);
   neighbours(sc, 41, 31, scenario::DrivingDirection::opposite);
   neighbours(sc, 40, 32, scenario::DrivingDirection::opposite);
@@ -240,12 +233,10 @@ Scenario tjunction() {
   sc.obstacles.push_back(vehicle(120, core::ObstacleType::car, 4.5, 1.8, westbound, 5.0, 8.0, 150));
   sc.obstacles.push_back(vehicle(121, core::ObstacleType::car, 4.4, 1.8, eastbound, 10.0, 9.0, 150));
   sc.obstacles.push_back(vehicle(122, core::ObstacleType::bicycle, 1.8, 0.6, eastbound, 0.0, 4.0, 150));
-  auto pp = problem(320, {h, -45.0}, pi / 2, 6.0);
   scenario::GoalState g;
   g.time_step = {40, 160};
   g.position = scenario::GoalPosition{{}, {42}};
-  pp.goals.push_back(g);
-  sc.planning_problems.push_back(pp);
+  add_problem(sc, 320, {h, -45.0}, pi / 2, 6.0, g);
   return sc;
 }
 

@@ -1,11 +1,18 @@
-// Runs the `uap` binary under test (UAP_BINARY) with a shell command line and collects its output
-// and exit status: the harness of the end-to-end CLI tests.
+// The harness of the end-to-end CLI tests: runs the `uap` binary under test (UAP_BINARY) with a shell
+// command line and collects its output and exit status, reads the files it wrote, and gives a test
+// suite one dataset made by `uap generate`.
 #pragma once
+
+#include <gtest/gtest.h>
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace uap::tools::testing {
 
@@ -27,5 +34,37 @@ inline CliRun run(const std::string& args, bool with_stderr = true) {
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
 }
+
+/// The whole content of a file ("" when it cannot be read).
+inline std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// A test suite whose tests share one dataset, made by `uap generate --out DIR/gen ARGS` before the first
+/// test; DIR is a fresh temporary folder STEM_<pid>, removed after the last test. The suite class derives
+/// from GeneratedDataset<itself> and declares STEM and ARGS as public `static constexpr const char* kStem,
+/// kGenerateArgs`.
+template <class Suite>
+class GeneratedDataset : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::filesystem::path(std::filesystem::temp_directory_path() /
+                                     (std::string(Suite::kStem) + "_" + std::to_string(::getpid())));
+    std::filesystem::remove_all(*dir_);
+    const CliRun r = run("generate --out " + gen().string() + " " + Suite::kGenerateArgs);
+    ASSERT_EQ(r.status, 0) << r.out;
+  }
+  static void TearDownTestSuite() {
+    std::filesystem::remove_all(*dir_);
+    delete dir_;
+  }
+  /// The generated scenarios, their solutions, split.json and manifest.csv.
+  static std::filesystem::path gen() { return *dir_ / "gen"; }
+
+  static inline std::filesystem::path* dir_ = nullptr;
+};
 
 }  // namespace uap::tools::testing

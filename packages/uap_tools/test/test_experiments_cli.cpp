@@ -8,23 +8,15 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
+using uap::tools::testing::read_file;
 using uap::tools::testing::run;
 
 namespace {
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(ExperimentsCli, QuickPaperPlanWritesEveryTableWithItsRowsAndColumns) {
   const fs::path plan_file = fs::path(UAP_REPO_ROOT) / "scenarios/experiments/paper.yaml";
@@ -43,11 +35,11 @@ TEST(ExperimentsCli, QuickPaperPlanWritesEveryTableWithItsRowsAndColumns) {
     const fs::path csv = out / "tables-quick" / (name + ".csv");
     ASSERT_TRUE(fs::exists(md)) << md;
     ASSERT_TRUE(fs::exists(csv)) << csv;
-    const std::string text = read(csv);
+    const std::string text = read_file(csv);
     EXPECT_EQ(text.substr(0, text.find('\n')),
               "table,row,method,suite,planner,perception,n,sr,sr_lo,sr_hi,cr,cr_lo,cr_hi,as_mps,as_lo,as_hi,"
               "plan_ms_mean,paper_sr,paper_cr,paper_as");
-    const std::string mdtext = read(md);
+    const std::string mdtext = read_file(md);
     for (const auto& row : t->rows) {
       for (const auto& suite : t->suites) {
         if (suite == "real" && !real_present) continue;
@@ -64,11 +56,11 @@ TEST(ExperimentsCli, QuickPaperPlanWritesEveryTableWithItsRowsAndColumns) {
     EXPECT_EQ(mdtext.find("not run yet"), std::string::npos) << md;
   }
   // the paper's own figures stand beside ours: Table 6's comprehensive row
-  EXPECT_NE(read(out / "tables-quick/table6.csv").find(",0.914,0.078,5.816"), std::string::npos);
+  EXPECT_NE(read_file(out / "tables-quick/table6.csv").find(",0.914,0.078,5.816"), std::string::npos);
   // Table 1: CV and every model of the plan on the generated suite, the paper's rows beside
   ASSERT_TRUE(plan.prediction.has_value());
-  const std::string t1 = read(out / "tables-quick/table1.csv");
-  const std::string t1md = read(out / "tables-quick/table1.md");
+  const std::string t1 = read_file(out / "tables-quick/table1.csv");
+  const std::string t1md = read_file(out / "tables-quick/table1.md");
   EXPECT_EQ(t1.substr(0, t1.find('\n')),
             "table,suite,row,members,modes,samples,ade,fde,nll,wade,wfde,wnll,min_ade,min_fde,min_nll,inside_1sigma,"
             "inside_2sigma,mode_entropy");
@@ -82,7 +74,7 @@ TEST(ExperimentsCli, QuickPaperPlanWritesEveryTableWithItsRowsAndColumns) {
   for (const auto& c : plan.cases) {
     const fs::path dir = out / "cases-quick" / c.name;
     ASSERT_TRUE(fs::exists(dir / "case.json")) << dir;
-    const std::string md = read(dir / "case.md");
+    const std::string md = read_file(dir / "case.md");
     if (!c.scenario.empty() || md.find("No scenario") == std::string::npos) {
       EXPECT_TRUE(fs::exists(dir / "timeseries.png")) << dir;
       EXPECT_TRUE(fs::exists(dir / "scene.png")) << dir;

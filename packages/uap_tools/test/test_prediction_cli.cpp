@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 #include <fstream>
 #include <unistd.h>
 
@@ -16,31 +15,22 @@ namespace fs = std::filesystem;
 namespace {
 
 using uap::tools::testing::CliRun;
+using uap::tools::testing::read_file;
 using uap::tools::testing::run;
 
 const fs::path kModels = fs::path(UAP_REPO_ROOT) / "packages" / "uap_prediction" / "models";
 
-class PredictionCli : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::temp_directory_path() / ("uap_pred_cli_" + std::to_string(::getpid())));
-    fs::remove_all(*dir_);
-    // A fixed set: the same seed always gives the same 8 scenarios (2 of each kind).
-    const CliRun r = run("generate --out " + (*dir_ / "gen").string() + " --count 8 --seed 4242");
-    ASSERT_EQ(r.status, 0) << r.out;
-  }
-  static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
-    delete dir_;
-  }
-  static fs::path* dir_;
+class PredictionCli : public uap::tools::testing::GeneratedDataset<PredictionCli> {
+ public:
+  static constexpr const char* kStem = "uap_pred_cli";
+  // A fixed set: the same seed always gives the same 8 scenarios (2 of each kind).
+  static constexpr const char* kGenerateArgs = "--count 8 --seed 4242";
 };
-fs::path* PredictionCli::dir_ = nullptr;
 
 TEST_F(PredictionCli, ShippedSauModelBeatsConstantVelocity) {
   ASSERT_TRUE(fs::exists(kModels / "sau" / "model.yaml")) << "the shipped SAU model is missing: " << (kModels / "sau").string();
   const CliRun r = run("eval-prediction --quiet --json --model " + (kModels / "sau").string() + " --scenarios " +
-                           (*dir_ / "gen").string() + " --stride 10",
+                           gen().string() + " --stride 10",
                        false);
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
@@ -58,7 +48,7 @@ TEST_F(PredictionCli, ShippedSauModelBeatsConstantVelocity) {
 
 TEST_F(PredictionCli, MissingModelIsABadInputNamingTheFile) {
   const fs::path nowhere = *dir_ / "no_model";
-  const CliRun r = run("eval-prediction --quiet --model " + nowhere.string() + " --scenarios " + (*dir_ / "gen").string());
+  const CliRun r = run("eval-prediction --quiet --model " + nowhere.string() + " --scenarios " + gen().string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find((nowhere / "model.yaml").string()), std::string::npos) << r.out;
 }
@@ -71,7 +61,7 @@ TEST_F(PredictionCli, CorruptWeightsAreABadInputNamingTheFile) {
     std::ofstream out(copy / "member_00" / "weights.pt", std::ios::binary | std::ios::trunc);
     out << "PK not really a zip";
   }
-  const CliRun r = run("eval-prediction --quiet --model " + copy.string() + " --scenarios " + (*dir_ / "gen").string());
+  const CliRun r = run("eval-prediction --quiet --model " + copy.string() + " --scenarios " + gen().string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find((copy / "member_00" / "weights.pt").string()), std::string::npos) << r.out;
 }
@@ -82,7 +72,7 @@ TEST_F(PredictionCli, TrainRejectsABadConfigNamingTheKey) {
     std::ofstream out(cfg);
     out << "name: x\nnetwork:\n  head: sau\n  modes: 3\n";
   }
-  const CliRun r = run("train --quiet --config " + cfg.string() + " --data " + (*dir_ / "gen").string());
+  const CliRun r = run("train --quiet --config " + cfg.string() + " --data " + gen().string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find("bad.yaml"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("modes"), std::string::npos) << r.out;
@@ -99,24 +89,15 @@ TEST_F(PredictionCli, CalibrateFitsTheSigmaScaleAndRecordsItInModelYaml) {
   const fs::path copy = *dir_ / "sau_calib";
   fs::copy(kModels / "sau", copy, fs::copy_options::recursive);
   {
-    std::ifstream in(copy / "model.yaml");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string text = ss.str();
-    text = text.substr(0, text.find("calibration:"));
+    const std::string text = read_file(copy / "model.yaml");
     std::ofstream out(copy / "model.yaml", std::ios::trunc);
-    out << text;
+    out << text.substr(0, text.find("calibration:"));
   }
-  const std::string scen = " --scenarios " + (*dir_ / "gen").string();
+  const std::string scen = " --scenarios " + gen().string();
   const CliRun dry = run("calibrate --quiet --dry-run --model " + copy.string() + scen);
   ASSERT_EQ(dry.status, 0) << dry.out;
   EXPECT_NE(dry.out.find("dry run"), std::string::npos) << dry.out;
-  {
-    std::ifstream in(copy / "model.yaml");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    EXPECT_EQ(ss.str().find("calibration:"), std::string::npos) << "--dry-run wrote model.yaml";
-  }
+  EXPECT_EQ(read_file(copy / "model.yaml").find("calibration:"), std::string::npos) << "--dry-run wrote model.yaml";
   const CliRun fit = run("calibrate --quiet --model " + copy.string() + scen);
   ASSERT_EQ(fit.status, 0) << fit.out;
   const auto before = nlohmann::json::parse(run("eval-prediction --quiet --json --no-cv --model " + (kModels / "sau").string() + scen, false).out);

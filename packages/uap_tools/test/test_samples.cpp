@@ -1,4 +1,5 @@
 // The shipped sample scenarios are exactly what the code builds, and each is routable.
+#include "cli_run.hpp"
 #include "info.hpp"
 #include "samples.hpp"
 
@@ -7,16 +8,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 
 namespace fs = std::filesystem;
 
-namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), {}};
-}
-}  // namespace
+using uap::tools::testing::read_file;
 
 TEST(Samples, CommittedFilesMatchTheGenerator) {
   const fs::path d = fs::temp_directory_path() / ("uap_samples_" + std::to_string(::getpid()));
@@ -25,7 +20,7 @@ TEST(Samples, CommittedFilesMatchTheGenerator) {
   for (const auto& p : written) {
     const fs::path committed = fs::path(UAP_REPO_ROOT) / "scenarios" / "samples" / p.filename();
     ASSERT_TRUE(fs::exists(committed)) << committed << " is missing: run uap_write_samples --out scenarios/samples";
-    EXPECT_EQ(slurp(p), slurp(committed)) << committed << " differs from what the generator writes";
+    EXPECT_EQ(read_file(p), read_file(committed)) << committed << " differs from what the generator writes";
   }
   fs::remove_all(d);
 }

@@ -18,30 +18,16 @@ namespace fs = std::filesystem;
 namespace {
 
 using uap::tools::testing::CliRun;
+using uap::tools::testing::read_file;
 using uap::tools::testing::run;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 /// One generated dataset for the whole file (12 scenarios, every kind).
-class SimCli : public ::testing::Test {
+class SimCli : public uap::tools::testing::GeneratedDataset<SimCli> {
+ public:
+  static constexpr const char* kStem = "uap_sim_cli";
+  static constexpr const char* kGenerateArgs = "--count 12 --seed 5 --jobs 2";
+
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::temp_directory_path() / ("uap_sim_cli_" + std::to_string(::getpid())));
-    fs::remove_all(*dir_);
-    const CliRun r = run("generate --out " + (*dir_ / "gen").string() + " --count 12 --seed 5 --jobs 2");
-    ASSERT_EQ(r.status, 0) << r.out;
-  }
-  static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
-    delete dir_;
-  }
-  static fs::path* dir_;
-  static fs::path gen() { return *dir_ / "gen"; }
   static std::vector<std::string> scenario_files() {
     std::vector<std::string> f;
     for (const auto& e : fs::directory_iterator(gen())) {
@@ -52,7 +38,6 @@ class SimCli : public ::testing::Test {
     return f;
   }
 };
-fs::path* SimCli::dir_ = nullptr;
 
 TEST_F(SimCli, GenerateWritesScenariosSolutionsSplitAndManifest) {
   const auto files = scenario_files();
@@ -60,13 +45,13 @@ TEST_F(SimCli, GenerateWritesScenariosSolutionsSplitAndManifest) {
   for (const auto& f : files) {
     EXPECT_TRUE(fs::exists(fs::path(f).parent_path() / (fs::path(f).stem().string() + ".solution.xml"))) << f;
   }
-  const auto split = nlohmann::json::parse(slurp(gen() / "split.json"));
+  const auto split = nlohmann::json::parse(read_file(gen() / "split.json"));
   EXPECT_EQ(split["train"].size() + split["validation"].size() + split["test"].size(), 12u);
-  EXPECT_NE(slurp(gen() / "manifest.csv").find("file,kind,seed,split,attempts,rare_behaviours"), std::string::npos);
+  EXPECT_NE(read_file(gen() / "manifest.csv").find("file,kind,seed,split,attempts,rare_behaviours"), std::string::npos);
   // The same seed gives the same files.
   const fs::path again = *dir_ / "again";
   ASSERT_EQ(run("generate --out " + again.string() + " --count 12 --seed 5").status, 0);
-  for (const auto& f : files) EXPECT_EQ(slurp(f), slurp(again / fs::path(f).filename())) << f;
+  for (const auto& f : files) EXPECT_EQ(read_file(f), read_file(again / fs::path(f).filename())) << f;
 }
 
 TEST_F(SimCli, EveryGeneratedFilePassesInfo) {
@@ -89,7 +74,7 @@ TEST_F(SimCli, EvaluateWitnessIsPerfect) {
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("| witness |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("12/12"), std::string::npos) << "progress bar on stderr: " << r.out;
-  const auto s = nlohmann::json::parse(slurp(out / "summary.json"))["summaries"][0];
+  const auto s = nlohmann::json::parse(read_file(out / "summary.json"))["summaries"][0];
   EXPECT_EQ(s["n"], 12);
   EXPECT_DOUBLE_EQ(s["sr"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(s["cr"].get<double>(), 0.0);
@@ -129,9 +114,9 @@ TEST_F(SimCli, ShardsMergeToTheUnshardedRun) {
   const fs::path merged = *dir_ / "merged";
   const CliRun m = run(merge + " --out " + merged.string());
   ASSERT_EQ(m.status, 0) << m.out;
-  EXPECT_EQ(without_timing(slurp(merged / "results.csv")), without_timing(slurp(whole / "results.csv")));
-  auto a = nlohmann::json::parse(slurp(merged / "summary.json"))["summaries"][0];
-  auto b = nlohmann::json::parse(slurp(whole / "summary.json"))["summaries"][0];
+  EXPECT_EQ(without_timing(read_file(merged / "results.csv")), without_timing(read_file(whole / "results.csv")));
+  auto a = nlohmann::json::parse(read_file(merged / "summary.json"))["summaries"][0];
+  auto b = nlohmann::json::parse(read_file(whole / "summary.json"))["summaries"][0];
   for (auto* j : {&a, &b}) {
     j->erase("plan_ms_mean");
     j->erase("plan_ms_p99");
@@ -176,7 +161,7 @@ TEST_F(SimCli, CompareRunsEveryMethodWithEveryPlannerAndDrawsTheCase) {
     EXPECT_NE(r.out.find(label), std::string::npos) << label << " not in\n" << r.out;
   }
   for (const char* file : {"timeseries.png", "scene.png", "case.md", "case.json"}) EXPECT_TRUE(fs::exists(out / file)) << file;
-  const auto j = nlohmann::json::parse(slurp(out / "case.json"));
+  const auto j = nlohmann::json::parse(read_file(out / "case.json"));
   ASSERT_EQ(j["runs"].size(), 4U);
   const std::set<std::string> outcomes{"success", "late", "collision", "off_road", "timeout"};
   for (const auto& run_j : j["runs"]) EXPECT_TRUE(outcomes.count(run_j["outcome"].get<std::string>())) << run_j.dump();
