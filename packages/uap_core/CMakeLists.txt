@@ -30,7 +30,7 @@ uap_install_package(TARGETS uap_core
   SHARE config)
 
 uap_add_tests(TESTS test_geometry test_occupancy test_collision test_reference_path test_contracts test_atomic_file
-                    test_goal test_progress
+                    test_goal test_progress test_parallel
   LIBS uap_core)
 # the CGAL-vs-FCL agreement test needs CGAL directly (and skips UBSan's vptr check, as occupancy.cpp)
 if(BUILD_TESTING)
