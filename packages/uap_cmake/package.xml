@@ -6,6 +6,7 @@
   <maintainer email="dev@uap.invalid">UAP developers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>cmake</buildtool_depend>
+  <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>
   </export>
