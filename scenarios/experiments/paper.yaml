@@ -4,6 +4,9 @@
 # Trajectron++ rows of Tables 1 and 2 (no Trajectron++ model in this product). Table 1 is
 # `uap eval-prediction`'s metrics of the shipped models; the case figures are `uap compare` runs.
 experiments:
+  # the paper's lattice (15 x 15 + 16, Algorithm 2) for every cell, not the product's default
+  # goal_directed one (README "Lattice presets"), so that the tables show the paper's planner
+  lattice: paper
   bootstrap_samples: 1000
   bootstrap_seed: 2024
   suites:

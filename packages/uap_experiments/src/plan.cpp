@@ -6,6 +6,7 @@
 #include "uap_sim/config_paths.hpp"
 #include "uap_sim/methods.hpp"
 #include "uap_sim/perception.hpp"
+#include "uap_sampling_planner/config.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -141,6 +142,14 @@ ExperimentPlan load_experiment_plan(const fs::path& file) {
   if (top["bootstrap_samples"]) plan.bootstrap_samples = top["bootstrap_samples"].as<int>();
   if (top["bootstrap_seed"]) plan.bootstrap_seed = top["bootstrap_seed"].as<std::uint64_t>();
   if (plan.bootstrap_samples < 100) bad(file, "experiments.bootstrap_samples", "must be >= 100");
+  if (top["lattice"]) {
+    plan.lattice = top["lattice"].as<std::string>();
+    try {
+      (void)planning::sampling_planner_preset(plan.lattice);
+    } catch (const std::invalid_argument& e) {
+      bad(file, "experiments.lattice", e.what());
+    }
+  }
 
   const YAML::Node suites = top["suites"];
   if (!suites || !suites.IsMap() || suites.size() == 0) bad(file, "experiments.suites", "missing or empty");

@@ -256,6 +256,7 @@ ExperimentReport run_experiments(const ExperimentPlan& plan, const ExperimentOpt
     req.perception = first.perception;
     req.jobs = o.jobs;
     req.methods_file = plan.methods_file;
+    if (!plan.lattice.empty()) req.method_params["lattice"] = plan.lattice;
     req.progress = o.progress;
     const auto t_group = std::chrono::steady_clock::now();
     EvaluationOutput out = evaluate(req, log);

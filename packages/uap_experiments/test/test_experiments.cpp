@@ -126,6 +126,18 @@ TEST(Experiments, ABasedPlanOverridesOnlyWhatItNames) {
   EXPECT_TRUE(gen.generate);       // the base's keys of the suite stay
   EXPECT_EQ(gen.count, 5);
   EXPECT_EQ(plan.tables.size(), 3u);  // the base's tables
+  EXPECT_EQ(plan.lattice, "");        // no lattice: each method's, else the product default
+  std::ofstream(dir / "lattice.yaml") << "base: plan.yaml\nexperiments:\n  lattice: paper\n";
+  EXPECT_EQ(experiments::load_experiment_plan(dir / "lattice.yaml").lattice, "paper");
+  std::ofstream(dir / "no_lattice.yaml") << "base: plan.yaml\nexperiments:\n  lattice: spiral\n";
+  try {
+    (void)experiments::load_experiment_plan(dir / "no_lattice.yaml");
+    ADD_FAILURE() << "lattice: spiral accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("experiments.lattice"), std::string::npos) << e.what();
+  }
+  // The paper's plan pins the paper's lattice for its tables.
+  EXPECT_EQ(experiments::load_experiment_plan(fs::path(UAP_REPO_ROOT) / "scenarios/experiments/paper.yaml").lattice, "paper");
   std::ofstream(dir / "bad.yaml") << "base: plan.yaml\nexperiments:\n  suites:\n    gen: {every: 0}\n";
   EXPECT_THROW((void)experiments::load_experiment_plan(dir / "bad.yaml"), std::invalid_argument);
   std::ofstream(dir / "loop.yaml") << "base: loop.yaml\nexperiments: {}\n";

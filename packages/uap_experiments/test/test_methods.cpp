@@ -27,6 +27,8 @@ namespace fs = std::filesystem;
 namespace sim = uap::sim;
 namespace experiments = uap::experiments;
 namespace generator = uap::generator;
+namespace scenario = uap::scenario;
+namespace core = uap::core;
 
 namespace {
 
@@ -79,6 +81,34 @@ TEST(Methods, OracleReturnsTheRecordedFuture) {
       EXPECT_NEAR((p.at(0, 0, t).mean - s->position).norm(), 0.0, 1e-12);
     }
   }
+}
+
+TEST(Methods, OracleDrivesAnObstacleOnPastTheEndOfItsRecording) {
+  auto g = generator::generate_scenario(generator::ScenarioKind::highway, 77, "ZAM_UAPTest-1_1_T-1");
+  auto& sc = g.scenario;
+  const auto moving = std::find_if(sc.obstacles.begin(), sc.obstacles.end(), [](const scenario::Obstacle& o) {
+    return o.role == scenario::ObstacleRole::dynamic_obstacle && o.initial_state && o.initial_state->velocity > 1.0 &&
+           o.trajectory.size() > 40;
+  });
+  ASSERT_NE(moving, sc.obstacles.end());
+  // The recording ends at step 15: the prediction from step 10 holds 5 recorded steps, then the
+  // last recorded velocity (the obstacle leaves the map; a standing phantom would block the road).
+  moving->trajectory.resize(15);
+  ASSERT_EQ(moving->last_step(), 15);
+  const scenario::ObstacleState last = *moving->state_at(15);
+  sim::OraclePredictor oracle(sc);
+  const auto set = oracle.predict_all(1.0, 30, 0.1);
+  const auto p = std::find_if(set.obstacles.begin(), set.obstacles.end(),
+                              [&](const core::ObstaclePrediction& x) { return x.obstacle_id() == moving->id; });
+  ASSERT_NE(p, set.obstacles.end());
+  const core::Vec2 u(std::cos(last.orientation), std::sin(last.orientation));
+  for (int t = 0; t < 30; ++t) {
+    const int step = 11 + t;
+    const core::Vec2 want = step <= 15 ? moving->state_at(step)->position
+                                       : core::Vec2(last.position + last.velocity * 0.1 * (step - 15) * u);
+    EXPECT_NEAR((p->at(0, 0, t).mean - want).norm(), 0.0, 1e-9) << "step " << step;
+  }
+  EXPECT_GT((p->at(0, 0, 29).mean - last.position).norm(), 20.0 * 0.1 * last.velocity);
 }
 
 TEST(Methods, OracleReachesSr95OnFreshScenariosAndTablesArePrinted) {
@@ -176,7 +206,7 @@ TEST(Methods, TheRefinedPlannerRunsAnyMethodAndNamesEveryFallback) {
     for (const auto& [why, n] : reasons) {
       counted += n;
       EXPECT_TRUE(why == "nlp_failed" || why == "cpu_limit" || why == "worse_than_sampled" ||
-                  why == "riskier_than_sampled" || why == "closer_than_sampled" ||
+                  why == "riskier_than_sampled" || why == "closer_than_sampled" || why == "overlaps_prediction" ||
                   why == "goal_window_within_horizon" || why.rfind("infeasible_after_check/", 0) == 0 ||
                   why.rfind("no_valid_candidate", 0) == 0)
           << why;
@@ -204,6 +234,49 @@ TEST(Methods, TheRefinedPlannerIsNotLessSafeOnTheRealTJunction) {
     experiments::add_counts(refined.fallback_reasons, reasons);
     EXPECT_GT(reasons["closer_than_sampled"] + reasons["riskier_than_sampled"], 0) << method << ": the guard never fired";
   }
+}
+
+// Issue 18 item 8, session 12: on the OSC overtaking scenario the refined planner (oracle) moved
+// the ego 0.1 m toward the overtaking car; from there no lattice candidate passed the collision
+// check, the planner fell back to the sampled selection and the car hit the ego two steps later
+// (sampling alone: success). The rest of the last refined trajectory is now tried first.
+TEST(Methods, TheRefinedPlannerKeepsItsOwnEscapeOnTheRealOvertaking) {
+  const fs::path file =
+      fs::path(UAP_REPO_ROOT) / "../shared/scenarios/commonroad/ZAM_OpenDrive-1__OSC_Overtake-1_1_T-1.xml";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " (../shared) is not here";
+  const auto reg = sim::MethodRegistry::load(methods_file());
+  const auto sampled = experiments::evaluate_one(file, reg.spec("oracle"), "sampling", sim::perception_preset("ideal"));
+  const auto refined = experiments::evaluate_one(file, reg.spec("oracle"), "refined", sim::perception_preset("ideal"));
+  ASSERT_EQ(sampled.outcome, "success") << sampled.failure_cause;
+  EXPECT_EQ(refined.outcome, "success") << refined.failure_cause << " at step " << refined.outcome_step;
+}
+
+TEST(Methods, OverlapsPredictionMeetsTheObstaclesBoxAtTheSameStep) {
+  uap::core::PredictionSet ps;
+  ps.t0_s = 1.0;
+  ps.dt_s = 0.1;
+  uap::core::ObstaclePrediction o(7, uap::core::ObstacleType::car, 4.0, 2.0, 1, 1, 3);
+  o.set_weight(0, 0, 1.0);
+  o.set_initial_heading(0.0);
+  for (int t = 0; t < 3; ++t) o.at(0, 0, t).mean = uap::core::Vec2(10.0 + 1.0 * t, 2.4);  // beside the ego's path
+  ps.obstacles.push_back(o);
+  uap::core::Trajectory tr;
+  tr.dt_s = 0.1;
+  for (int k = 0; k <= 3; ++k) {
+    uap::core::State s;
+    s.t_s = 1.0 + 0.1 * k;
+    s.x = 8.0 + 2.0 * k;  // 8 .. 14, closing in on the obstacle from behind
+    tr.states.push_back(s);
+  }
+  // Lateral gap between the boxes: 2.4 - (1.0 + 0.9) = 0.5 m (ego 4.5 x 1.8).
+  EXPECT_FALSE(sim::overlaps_prediction(tr, ps, 4.5, 1.8, 0.2));
+  EXPECT_TRUE(sim::overlaps_prediction(tr, ps, 4.5, 1.8, 0.6));
+  // Drifting 0.4 m toward it at the last step (t0 + 0.3, prediction step 2) closes the gap.
+  tr.states[3].y = 0.4;
+  EXPECT_TRUE(sim::overlaps_prediction(tr, ps, 4.5, 1.8, 0.2));
+  // The same drift at a time the prediction does not cover counts for nothing.
+  for (auto& s : tr.states) s.t_s += 1.0;
+  EXPECT_FALSE(sim::overlaps_prediction(tr, ps, 4.5, 1.8, 0.2));
 }
 
 TEST(Methods, PredictionClearanceIsTheGapToThePredictedMeansAtTheSameSteps) {

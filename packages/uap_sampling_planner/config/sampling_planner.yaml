@@ -15,6 +15,7 @@ sampling_planner:
     short_end_time_s: 1.5           # [s]
     position_targets: 0             # goal_directed: quintic s(t) to points inside the goal area with the goal's speed
     goal_lateral_target: false      # goal_directed: one more lateral end offset, the goal's
+    goal_heading_target: false      # one more lateral row: the goal's offset, reached at the goal with a heading inside its orientation interval
   emergency:
     enabled: true                   # add the emergency set (braking + accelerating)
     lateral_targets: 8              # lateral targets per set, around the current offset
@@ -51,6 +52,7 @@ sampling_planner:
     no_goal_speed_mps: 13.9         # desired speed without a goal time window [m/s]
   selection:
     min_passing_tier: collision_check_failed  # worst tier the normal selection may pick (valid | collision_check_failed | off_road)
+    fallback_by_risk: false         # in a tier below valid: the least k_r C_r + k_b C_b first, then the total cost
     emergency_in_primary: false     # let emergency candidates compete by cost with the primary ones
     lazy_risk: true                 # C_r only for candidates whose other terms can still win (same selection; skipped ones carry NaN)
   output:

@@ -4,6 +4,7 @@
 #include "uap_sampling_planner/candidates.hpp"
 
 #include "uap_core/enum_names.hpp"
+#include "uap_core/goal.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -111,6 +112,7 @@ CandidateGenerator::CandidateGenerator(const SamplingPlannerConfig& config)
     lateral_.push_back(n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1));
   }
   if (config_.sampling.goal_lateral_target) lateral_.push_back(0.0);  // set per cycle
+  if (config_.sampling.goal_heading_target) lateral_.push_back(0.0);  // set per cycle and profile
   velocities_.reserve(static_cast<std::size_t>(config_.sampling.velocity_samples + 1));
   profiles_.reserve(static_cast<std::size_t>(config_.longitudinal_count()));
   lon_.resize(static_cast<std::size_t>(steps_ + 1));
@@ -212,18 +214,65 @@ void CandidateGenerator::fill_frames(const core::ReferencePath& reference) {
   }
 }
 
-void CandidateGenerator::lateral(const FrenetStart& start, const core::State& ego, double d_target_m,
+CandidateGenerator::LateralEnd CandidateGenerator::goal_heading_end(const GoalTarget& goal) const {
+  LateralEnd end;
+  end.d_m = goal.has_position ? goal.d_m : 0.0;
+  if (!goal.has_goal || !goal.has_position || !goal.orientation || !std::isfinite(goal.s_entry_m) ||
+      !std::isfinite(goal.s_exit_m)) {
+    return end;
+  }
+  // The middle of the goal's arc-length range, where this profile passes it within the horizon.
+  const double s_goal = 0.5 * (goal.s_entry_m + goal.s_exit_m);
+  int k = 1;
+  while (k <= steps_ && lon_[static_cast<std::size_t>(k)].s < s_goal) ++k;
+  if (k > steps_ || k < 2) return end;  // not reached within the horizon, or too soon to turn
+  const double theta = frames_[static_cast<std::size_t>(k)].theta;
+  const core::Interval& iv = *goal.orientation;
+  const double nearest = core::nearest_orientation(iv, theta);
+  if (nearest == theta) return end;  // the path's heading already meets the interval
+  // A little inside the interval (a quarter of its width, at most 0.05 rad), at most 0.6 rad off
+  // the path (the Frenet frame's heading offset stays well inside (-pi/2, pi/2)).
+  const double offset = core::wrap_angle(nearest - theta);
+  const double inside = std::min(0.05, 0.25 * (iv.hi - iv.lo));
+  end.heading_offset_rad = std::clamp(offset + std::copysign(inside, offset), -0.6, 0.6);
+  end.s_end_m = s_goal;
+  return end;
+}
+
+void CandidateGenerator::lateral(const FrenetStart& start, const core::State& ego, const LateralEnd& end,
                                  bool lateral_over_s, core::Candidate& out, CandidateInfo& info,
                                  core::Vec2* headings) const {
   const double dt = config_.sampling.dt_s;
+  const double d_target_m = end.d_m;
   Polynomial5 lat;
-  const double lateral_length = lateral_over_s ? lon_.back().s - start.s : 0.0;
+  double lateral_length = lateral_over_s ? lon_.back().s - start.s : 0.0;
+  double lateral_time = config_.sampling.horizon_s;
+  double end_slope = 0.0;  // d' (over s) or d_dot (over t) at the end
+  if (std::isfinite(end.s_end_m)) {
+    // Ends at s_end with the heading offset: tan(offset) = d' / (1 - kappa d) there.
+    int k = 1;
+    while (k <= steps_ && lon_[static_cast<std::size_t>(k)].s < end.s_end_m) ++k;
+    k = std::min(k, steps_);
+    const LonState& a = lon_[static_cast<std::size_t>(k - 1)];
+    const LonState& b = lon_[static_cast<std::size_t>(k)];
+    const double w = b.s > a.s ? std::clamp((end.s_end_m - a.s) / (b.s - a.s), 0.0, 1.0) : 1.0;
+    const double d_prime = std::tan(end.heading_offset_rad) *
+                           (1.0 - frames_[static_cast<std::size_t>(k)].kappa * d_target_m);
+    if (lateral_over_s) {
+      lateral_length = end.s_end_m - start.s;
+      end_slope = d_prime;
+    } else {
+      lateral_time = (k - 1 + w) * dt;
+      end_slope = d_prime * std::max(a.s_dot + w * (b.s_dot - a.s_dot), 0.0);
+    }
+  }
   if (!lateral_over_s) {
-    lat = quintic(start.d, start.d_dot, start.d_ddot, d_target_m, 0.0, 0.0, config_.sampling.horizon_s);
+    lat = quintic(start.d, start.d_dot, start.d_ddot, d_target_m, end_slope, 0.0, lateral_time);
   } else if (lateral_length >= kMinLateralLength) {
-    lat = quintic(start.d, start.d_prime, start.d_pprime, d_target_m, 0.0, 0.0, lateral_length);
+    lat = quintic(start.d, start.d_prime, start.d_pprime, d_target_m, end_slope, 0.0, lateral_length);
   }
   info.lateral_target_m = d_target_m;
+  info.heading_offset_rad = end.heading_offset_rad;
   info.low_speed = lateral_over_s;
   info.rejection = Rejection::none;
   info.off_road_step = -1;
@@ -248,18 +297,19 @@ void CandidateGenerator::lateral(const FrenetStart& start, const core::State& eg
         f.d_prime = start.d_prime;
         f.d_pprime = 0.0;
       } else {
-        // Beyond the planned distance the offset is held (the quintic ends with d' = d'' = 0).
+        // Beyond the planned distance the offset goes on with the end slope (0: held).
         const double x = std::clamp(sigma, 0.0, lateral_length);
-        f.d = lat.value(x);
+        f.d = lat.value(x) + end_slope * std::max(sigma - lateral_length, 0.0);
         f.d_prime = lat.d1(x);
         f.d_pprime = lat.d2(x);
       }
     } else {
       const double t = k * dt;
-      const double d_dot = lat.d1(t);
-      const double d_ddot = lat.d2(t);
+      const double x = std::min(t, lateral_time);
+      const double d_dot = lat.d1(x);
+      const double d_ddot = t <= lateral_time ? lat.d2(x) : 0.0;
       const double sd = std::max(l.s_dot, kMinSpeed);
-      f.d = lat.value(t);
+      f.d = lat.value(x) + end_slope * std::max(t - lateral_time, 0.0);
       f.d_prime = d_dot / sd;
       f.d_pprime = (d_ddot - f.d_prime * l.s_ddot) / (sd * sd);
     }
@@ -302,7 +352,7 @@ void CandidateGenerator::generate(const core::ReferencePath& reference, const Fr
                                              config_.cost.goal_lateral_lead_s * std::max(start.s_dot, 0.0));
   }
   if (config_.sampling.goal_lateral_target) {
-    lateral_.back() = std::clamp(goal.has_position ? goal.d_m : 0.0, config_.sampling.lateral_min_m - 3.5,
+    lateral_[static_cast<std::size_t>(config_.sampling.lateral_offsets)] = std::clamp(goal.has_position ? goal.d_m : 0.0, config_.sampling.lateral_min_m - 3.5,
                                  config_.sampling.lateral_max_m + 3.5);
   }
   const std::size_t total = static_cast<std::size_t>(config_.primary_count() + config_.emergency_count());
@@ -316,6 +366,7 @@ void CandidateGenerator::generate(const core::ReferencePath& reference, const Fr
       config_.sampling.velocity_range_accel_mps2 > 0.0 ? config_.sampling.velocity_range_accel_mps2 : vehicle.a_max_mps2;
   plan_profiles(start, goal, v_limit, a_range);
   const bool low_speed = start.s_dot < config_.sampling.low_speed_threshold_mps;
+  const bool goal_heading = config_.sampling.goal_heading_target;
   const std::size_t nv = profiles_.size();
   for (std::size_t j = 0; j < nv; ++j) {
     primary_profile(start, profiles_[j]);
@@ -328,7 +379,13 @@ void CandidateGenerator::generate(const core::ReferencePath& reference, const Fr
       info[c].end_time_s = profiles_[j].T;
       info[c].end_s_m = lon_.back().s;
       candidates[c].emergency = false;
-      lateral(start, ego, lateral_[i], low_speed, candidates[c], info[c], heading_row(c));
+      LateralEnd end;
+      end.d_m = lateral_[i];
+      if (goal_heading && i + 1 == lateral_.size()) {
+        end = goal_heading_end(goal);
+        lateral_[i] = end.d_m;
+      }
+      lateral(start, ego, end, low_speed, candidates[c], info[c], heading_row(c));
     }
   }
   std::size_t c = lateral_.size() * nv;
@@ -346,7 +403,7 @@ void CandidateGenerator::generate(const core::ReferencePath& reference, const Fr
         info[c].end_time_s = config_.sampling.horizon_s;
         info[c].end_s_m = lon_.back().s;
         candidates[c].emergency = true;
-        lateral(start, ego, d, true, candidates[c], info[c], heading_row(c));  // d(s): bounded curvature
+        lateral(start, ego, LateralEnd{d}, true, candidates[c], info[c], heading_row(c));  // d(s): bounded curvature
       }
     }
   }

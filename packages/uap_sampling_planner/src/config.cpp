@@ -28,6 +28,7 @@ void visit_fields(Config& c, F&& f) {
   f("sampling", "short_end_time_s", c.sampling.short_end_time_s);
   f("sampling", "position_targets", c.sampling.position_targets);
   f("sampling", "goal_lateral_target", c.sampling.goal_lateral_target);
+  f("sampling", "goal_heading_target", c.sampling.goal_heading_target);
   f("emergency", "enabled", c.emergency.enabled);
   f("emergency", "lateral_targets", c.emergency.lateral_targets);
   f("emergency", "lateral_step_m", c.emergency.lateral_step_m);
@@ -60,6 +61,7 @@ void visit_fields(Config& c, F&& f) {
   f("cost", "no_goal_speed_mps", c.cost.no_goal_speed_mps);
   f("selection", "min_passing_tier", c.selection.min_passing_tier);
   f("selection", "emergency_in_primary", c.selection.emergency_in_primary);
+  f("selection", "fallback_by_risk", c.selection.fallback_by_risk);
   f("selection", "lazy_risk", c.selection.lazy_risk);
   f("output", "candidates", c.output.candidates);
 }
@@ -113,7 +115,7 @@ int SamplingPlannerConfig::horizon_steps() const {
   return static_cast<int>(std::lround(sampling.horizon_s / sampling.dt_s));
 }
 int SamplingPlannerConfig::lateral_count() const {
-  return sampling.lateral_offsets + (sampling.goal_lateral_target ? 1 : 0);
+  return sampling.lateral_offsets + (sampling.goal_lateral_target ? 1 : 0) + (sampling.goal_heading_target ? 1 : 0);
 }
 int SamplingPlannerConfig::longitudinal_count() const {
   return sampling.velocity_samples + (sampling.include_current_speed ? 1 : 0) + sampling.short_velocity_samples +
@@ -129,6 +131,7 @@ SamplingPlannerConfig sampling_planner_preset(std::string_view name) {
     c.sampling.short_velocity_samples = 4;
     c.sampling.position_targets = 3;
     c.sampling.goal_lateral_target = true;
+    c.sampling.goal_heading_target = true;
     c.cost.desired_speed = DesiredSpeedModel::arrive_in_window;
     return c;
   }

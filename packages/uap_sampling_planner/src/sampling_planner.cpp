@@ -94,12 +94,16 @@ void SamplingPlanner::check(const core::PlanningContext& ctx) {
   // the earlier ones pass, as a worse tier already decides the candidate. Feasibility ran step by
   // step while generating (CandidateGenerator::generate with limits).
   if (road) check_road_boundary(ctx);
+  find_goal_reach(ctx);
   for (std::size_t i = 0; i < candidates_.size(); ++i) {
     core::Candidate& c = candidates_[i];
     CandidateInfo& info = details_.info[i];
     if (info.rejection == Rejection::none && road) {
       info.off_road_step = off_road_[i];
-      if (info.off_road_step >= 0) info.rejection = Rejection::off_road;
+      // A trajectory ends where it meets the goal (the run succeeds there): leaving the road
+      // after that state, past the map's last edge behind a goal near it, is no rejection.
+      const bool goal_first = reach_[i] >= 0 && reach_[i] < info.off_road_step;
+      if (info.off_road_step >= 0 && !goal_first) info.rejection = Rejection::off_road;
     }
     if (info.rejection == Rejection::none && collision) {
       const core::PreliminaryCheckResult r = ctx.risk->preliminary_check(c.trajectory);
@@ -124,7 +128,8 @@ void SamplingPlanner::find_goal_reach(const core::PlanningContext& ctx) {
   goal_reach_.prepare(ctx.goal);
   if (!goal_reach_.active()) return;
   for (std::size_t i = 0; i < candidates_.size(); ++i) {
-    if (candidates_[i].tier == core::CandidateTier::infeasible) continue;
+    // Runs before the road and collision checks: only the feasibility verdict is known.
+    if (details_.info[i].rejection != Rejection::none) continue;
     reach_[i] = goal_reach_.first_state(candidates_[i].trajectory);
     if (reach_[i] >= 0) goal_in_reach_ = true;
   }
@@ -138,12 +143,14 @@ void SamplingPlanner::evaluate_bound(std::size_t i) {
   const CandidateInfo& info = details_.info[i];
   core::CostTerms& t = c.cost;
   t.risk = 0.0;
-  t.boundary = info.off_road_step >= 0
+  t.boundary = info.rejection == Rejection::off_road
                    ? boundary_harm(c.trajectory.states[static_cast<std::size_t>(info.off_road_step)].v, config_.cost)
                    : 0.0;
   t.target = target_cost(c.trajectory, details_.desired_speed_mps);
   t.global_path = info.mean_abs_offset_m;
-  t.goal = goal_cost(goal_in_reach_, reach_[i], config_.horizon_steps());
+  // C_goal ranks valid candidates only: one that fails a check gains nothing by reaching the goal
+  // (the selection compares candidates within a tier, so 0 for the others changes no order there).
+  t.goal = c.tier == core::CandidateTier::valid ? goal_cost(goal_in_reach_, reach_[i], config_.horizon_steps()) : 0.0;
   total_cost(t, config_.cost);
 }
 
@@ -170,7 +177,27 @@ int SamplingPlanner::select(const core::PlanningContext& ctx, bool with_risk, co
   // The least total of the tier, the lowest index among equal totals. Lazily: in the order of the
   // totals without C_r (fl(k_r C_r + x) >= x, as rounding is monotone), until that bound exceeds
   // the best total; a candidate not reached cannot beat or tie it.
+  const auto harm = [&](const core::Candidate& c) {
+    return config_.cost.k_risk * c.cost.risk + config_.cost.k_boundary * c.cost.boundary;
+  };
   const auto best_in = [&](std::size_t lo, std::size_t hi, core::CandidateTier tier) {
+    if (tier != core::CandidateTier::valid && config_.selection.fallback_by_risk) {
+      // A tier that failed a check: the least k_r C_r + k_b C_b first (the candidate that comes
+      // least close to what it failed), then the total.
+      int best = -1;
+      for (std::size_t i = lo; i < hi; ++i) {
+        if (candidates_[i].tier != tier) continue;
+        evaluate_cost(i, ctx, with_risk);
+        if (best < 0) {
+          best = static_cast<int>(i);
+          continue;
+        }
+        const core::Candidate& a = candidates_[i];
+        const core::Candidate& b = candidates_[static_cast<std::size_t>(best)];
+        if (harm(a) < harm(b) || (harm(a) == harm(b) && a.cost.total < b.cost.total)) best = static_cast<int>(i);
+      }
+      return best;
+    }
     order_.clear();
     for (std::size_t i = lo; i < hi; ++i) {
       if (candidates_[i].tier != tier) continue;
@@ -253,8 +280,11 @@ SamplingPlanner::Score SamplingPlanner::score(const core::PlanningContext& ctx, 
   const FeasibilityLimits limits = FeasibilityLimits::from(ctx.vehicle, config_.feasibility);
   out.rejection = check_feasibility(tr, limits);
   if (out.rejection != Rejection::none) return out;
+  const int reach = goal_reach_.active() ? goal_reach_.first_state(tr) : -1;
   if (config_.checks.road_boundary && ctx.drivable != nullptr) {
-    for (std::size_t k = 1; k < tr.states.size(); ++k) {
+    // As in check(): the road ends for the trajectory where it meets the goal.
+    const std::size_t last = reach >= 0 ? static_cast<std::size_t>(reach) + 1 : tr.states.size();
+    for (std::size_t k = 1; k < last; ++k) {
       if (!ctx.drivable->contains(core::footprint(tr.states[k], ctx.vehicle.length_m, ctx.vehicle.width_m))) {
         out.rejection = Rejection::off_road;
         return out;
@@ -285,7 +315,7 @@ SamplingPlanner::Score SamplingPlanner::score(const core::PlanningContext& ctx, 
     }
   }
   t.global_path = n > 0 ? sum / n : 0.0;
-  t.goal = goal_cost(goal_in_reach_, goal_in_reach_ ? goal_reach_.first_state(tr) : -1, config_.horizon_steps());
+  t.goal = goal_cost(goal_in_reach_, goal_in_reach_ ? reach : -1, config_.horizon_steps());
   total_cost(t, config_.cost);
   return out;
 }
@@ -342,7 +372,6 @@ core::PlanResult SamplingPlanner::plan(const core::PlanningContext& ctx) {
   // 2. Checks -> tiers (road boundary, preliminary collision).
   const auto t_checks = Clock::now();
   check(ctx);
-  find_goal_reach(ctx);
   result.timings.checks_ms = ms_since(t_checks);
 
   // 3. Cost: every feasible candidate (the infeasible only when the fallback needs them); with

@@ -258,6 +258,51 @@ TEST_P(GoalScenes, OnlyTheSecondGoalStateIsReachable) {
   EXPECT_EQ(planner.last_details().target.goal_index, 1);
 }
 
+TEST_P(GoalScenes, AGoalJustBeforeTheMapsEndIsReachedAtItsSpeed) {
+  // The road ends 16 m past the goal (x in [80, 84]), which asks for 14-20 m/s in [4.5, 6] s. A
+  // trajectory ends where it meets the goal: the candidates that reach it at speed and leave the
+  // road only after it are valid (before, every one at speed ran off the map's end and the ego
+  // slowed below the interval: USA_US101-2_1_T-1).
+  Scene scene;
+  scene.drivable = testing::rectangle_area(-30.0, 100.0, -1.75, 1.75);
+  scene.goal = band(scene, 100.0, 104.0, 4.5, 6.0);
+  scene.goal.states[0].velocity = core::Interval{14.0, 20.0};
+  const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 16.0), 80);
+  ASSERT_GE(g.reached_step, 45) << "final x " << g.run.executed.back().x << " v " << g.run.executed.back().v;
+  EXPECT_LE(g.reached_step, 60);
+  EXPECT_GE(g.run.executed.back().v, 14.0);
+}
+
+TEST(Scenes, AnOrientationIntervalOffThePathsHeadingIsMetByTheGoalHeadingRow) {
+  // A 4 m x 2.5 m rectangle between the two lanes 60 m ahead that counts only with a heading of
+  // 0.30-0.40 rad (the path's is 0): crossing it at that angle, not parallel to the path. The
+  // lattice's lane changes cross at most ~0.2 rad at 10 m/s; the goal heading row ends at the
+  // rectangle's middle with the heading inside the interval.
+  Scene scene = straight_road(-1.75, 5.25);
+  core::GoalState gs;
+  gs.step_lo = 0;
+  gs.step_hi = 100;
+  gs.areas.push_back(core::GoalArea::from_polygon({{58.0, 0.5}, {62.0, 0.5}, {62.0, 3.0}, {58.0, 3.0}}));
+  gs.orientation = core::Interval{0.30, 0.40};
+  scene.goal.states = {gs};
+  scene.goal.project(scene.reference);
+  SamplingPlannerConfig with_row = sampling_planner_preset("goal_directed");
+  ASSERT_TRUE(with_row.sampling.goal_heading_target);
+  SamplingPlanner planner(with_row);
+  const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 10.0), 100);
+  ASSERT_GE(g.reached_step, 0) << "final x " << g.run.executed.back().x << " y " << g.run.executed.back().y;
+  const core::State& at = g.run.executed.back();
+  EXPECT_TRUE(core::orientation_in(*gs.orientation, at.yaw)) << "yaw " << at.yaw;
+  EXPECT_GE(at.x, 58.0 - 1e-6);
+  EXPECT_LE(at.x, 62.0 + 1e-6);
+  // The same lattice without the row never meets the interval.
+  SamplingPlannerConfig without_row = with_row;
+  without_row.sampling.goal_heading_target = false;
+  SamplingPlanner plain(without_row);
+  const GoalRun p = run_to_goal(plain, scene, start_state(0.0, 10.0), 100);
+  EXPECT_EQ(p.reached_step, -1) << "reached at " << p.reached_step;
+}
+
 TEST(Scenes, RoadNarrowerThanTheCarGivesAnEmergencyTrajectory) {
   Scene scene;
   scene.drivable = testing::rectangle_area(-30.0, 400.0, -0.6, 0.6);  // 1.2 m < 1.61 m
@@ -312,6 +357,9 @@ TEST(Planner, ResultCarriesTiersCostsCountsAndTimings) {
     }
     if (c.tier == core::CandidateTier::off_road) {
       EXPECT_GT(c.cost.boundary, 0.0);
+    }
+    if (c.tier != core::CandidateTier::valid) {
+      EXPECT_EQ(c.cost.goal, 0.0);  // C_goal ranks valid candidates only
     }
   }
   EXPECT_GT(plan.timings.total_ms, 0.0);

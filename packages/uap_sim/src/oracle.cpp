@@ -1,5 +1,5 @@
 // The oracle predictor: recorded futures with a small fixed covariance (static obstacles: where
-// they stand, at every step).
+// they stand, at every step; past the end of a recording, its last velocity).
 #include "uap_sim/oracle.hpp"
 
 #include <cmath>
@@ -35,8 +35,16 @@ bool OraclePredictor::add(core::PredictionSet& set, const scenario::Obstacle& o,
   p.set_initial_heading(now->orientation);
   p.set_initial_speed(std::abs(now->velocity));
   scenario::ObstacleState last = *now;
+  const double dt = scenario_->dt;
   for (int t = 0; t < horizon_steps; ++t) {
-    if (const auto s = state(k0 + t + 1)) last = *s;
+    if (const auto s = state(k0 + t + 1)) {
+      last = *s;
+    } else {
+      // Past the end of its recording the obstacle drives on at its last velocity: it leaves the
+      // map there; it does not stop (a standing phantom at the map's edge blocked goals near it,
+      // USA_US101-2_1_T-1).
+      last.position += last.velocity * dt * core::Vec2(std::cos(last.orientation), std::sin(last.orientation));
+    }
     core::Gaussian2& g = p.at(0, 0, t);
     g.mean = last.position;
     g.cov = covariance_;

@@ -1,6 +1,8 @@
 // The refined planner: sampling, Ipopt refinement, re-scoring, the better of the two.
 #include "uap_sim/refined_planner.hpp"
 
+#include "uap_core/collision.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -49,12 +51,76 @@ double prediction_clearance(const core::Trajectory& trajectory, const core::Pred
   return out;
 }
 
+bool overlaps_prediction(const core::Trajectory& trajectory, const core::PredictionSet& predictions, double ego_length_m,
+                         double ego_width_m, double margin_m) {
+  const auto& st = trajectory.states;
+  if (!(predictions.dt_s > 0.0) || st.empty()) return false;
+  for (const core::ObstaclePrediction& o : predictions.obstacles) {
+    for (int m = 0; m < o.members(); ++m) {
+      for (int j = 0; j < o.modes(); ++j) {
+        double heading = o.initial_heading();
+        core::Vec2 previous = o.at(m, j, 0).mean;
+        for (int t = 0; t < o.steps(); ++t) {
+          const core::Vec2& mu = o.at(m, j, t).mean;
+          const core::Vec2 step = t > 0 ? core::Vec2(mu - previous) : core::Vec2::Zero();
+          if (step.norm() > 0.05) heading = std::atan2(step.y(), step.x());
+          previous = mu;
+          // prediction step t is at t0 + (t + 1) dt
+          const double t_s = predictions.t0_s + (t + 1) * predictions.dt_s;
+          const auto k = static_cast<std::size_t>(std::lround((t_s - st.front().t_s) / predictions.dt_s));
+          if (k < 1 || k >= st.size() || std::abs(st[k].t_s - t_s) > 1e-6) continue;
+          const core::BoxFrame ego = core::BoxFrame::of(core::footprint(st[k], ego_length_m, ego_width_m), margin_m);
+          const core::BoxFrame obstacle = core::BoxFrame::of(core::OrientedBox{mu, heading, o.length_m(), o.width_m()});
+          if (core::boxes_overlap(ego, obstacle)) return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
 RefinedPlanner::RefinedPlanner(planning::SamplingPlannerConfig sampling, refiner::RefinerConfig refiner)
     : sampling_(std::move(sampling)), refiner_(std::move(refiner)) {}
+
+core::Trajectory RefinedPlanner::continuation(const core::State& ego, int steps) const {
+  core::Trajectory out;
+  const auto& st = last_refined_.states;
+  const double dt = last_refined_.dt_s;
+  if (st.size() < 2 || !(dt > 0.0)) return out;
+  std::size_t k = 0;
+  while (k < st.size() && st[k].t_s < ego.t_s - 1e-6) ++k;
+  if (k >= st.size() || std::abs(st[k].t_s - ego.t_s) > 1e-6) return out;
+  out.dt_s = dt;
+  out.states.assign(st.begin() + static_cast<std::ptrdiff_t>(k), st.end());
+  out.states.front() = ego;
+  while (static_cast<int>(out.states.size()) < steps + 1) {
+    core::State s = out.states.back();
+    s.x += s.v * dt * std::cos(s.yaw);
+    s.y += s.v * dt * std::sin(s.yaw);
+    s.t_s += dt;
+    s.a = 0.0;
+    s.curvature = 0.0;
+    out.states.push_back(s);
+  }
+  return out;
+}
 
 core::PlanResult RefinedPlanner::plan(const core::PlanningContext& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
   core::PlanResult result = sampling_.plan(ctx);
+  const core::Trajectory previous = std::exchange(last_refined_, core::Trajectory{});
+  if (result.status != core::PlanStatus::ok && !previous.states.empty()) {
+    last_refined_ = previous;
+    core::Trajectory rest = continuation(ctx.ego, sampling_.config().horizon_steps());
+    last_refined_ = {};
+    if (!rest.states.empty() && sampling_.score(ctx, rest).rejection == planning::Rejection::none) {
+      result.trajectory = rest;
+      result.status = core::PlanStatus::ok;
+      result.reason = "previous_refined";
+      last_refined_ = std::move(rest);
+      return result;
+    }
+  }
   if (result.status != core::PlanStatus::ok || result.trajectory.states.size() < 2) return result;
   const planning::SamplingPlanDetails& details = sampling_.last_details();
   // The NLP has no goal terms: while the goal's window closes within the horizon, the lattice's
@@ -95,6 +161,13 @@ core::PlanResult RefinedPlanner::plan(const core::PlanningContext& ctx) {
     if (gap_refined < std::min(gap_sampled, kRefinedClearance_m)) {
       return finish(core::PlanStatus::fallback, "closer_than_sampled");
     }
+    // ... nor touch a predicted obstacle's box where the sampled plan does not (the preliminary
+    // check passes small overlap rates, and both clearances can be negative side by side).
+    const double len = ctx.vehicle.length_m, wid = ctx.vehicle.width_m;
+    if (overlaps_prediction(refined.trajectory, *ctx.predictions, len, wid, kRefinedOverlapMargin_m) &&
+        !overlaps_prediction(result.trajectory, *ctx.predictions, len, wid, kRefinedOverlapMargin_m)) {
+      return finish(core::PlanStatus::fallback, "overlaps_prediction");
+    }
   }
   const double L = ctx.vehicle.wheelbase_m();
   const refiner::ComparisonConfig& cmp = refiner_.config().comparison;
@@ -104,6 +177,7 @@ core::PlanResult RefinedPlanner::plan(const core::PlanningContext& ctx) {
     return finish(core::PlanStatus::fallback, "worse_than_sampled");
   }
   result.trajectory = refined.trajectory;
+  last_refined_ = refined.trajectory;
   return finish(core::PlanStatus::ok, "");
 }
 

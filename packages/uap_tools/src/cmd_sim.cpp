@@ -367,7 +367,7 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   add_methods_file_option(*run, r->methods_file);
   run->add_option("--solution", r->solution, "write the driven trajectory as a CommonRoad solution file (KS2:SM1)");
   run->add_option("--planning-problem", r->planning_problem, "planning problem id (default: the first)");
-  run->add_option("--lattice", r->lattice, "sampling lattice preset: paper or goal_directed (default: the method's, else paper)");
+  run->add_option("--lattice", r->lattice, "sampling lattice preset: paper or goal_directed (default: the method's, else goal_directed)");
   run->add_flag("--json", r->json, "print the per-step log as JSON lines, then the outcome");
 
   const auto [cmp, c] = add_command(
@@ -392,7 +392,7 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   ev->add_option("--out", e->out, "result folder (default out/evaluate)");
   add_methods_file_option(*ev, e->methods_file);
   ev->add_option("--solutions", e->solutions, "folder for every run's CommonRoad solution file");
-  ev->add_option("--lattice", e->lattice, "sampling lattice preset for every method: paper or goal_directed (default: the method's, else paper)");
+  ev->add_option("--lattice", e->lattice, "sampling lattice preset for every method: paper or goal_directed (default: the method's, else goal_directed)");
   ev->add_option("--planning-problem", e->planning_problem, "only this planning problem id (default: each as its own row)");
   ev->add_flag("--keep-duplicates", e->keep_duplicates, "keep files whose benchmark ID an earlier file has");
   ev->add_flag("--json", e->json, "print summary.json instead of the table");

@@ -95,6 +95,7 @@ struct ExperimentPlan {
   std::vector<ExperimentCase> cases;
   int bootstrap_samples = 1000;
   std::uint64_t bootstrap_seed = 2024;
+  std::string lattice;  ///< the sampling lattice preset of every cell ("" = each method's, else the product default)
 };
 
 /// Reads and checks a plan: every table's suites, planners and perception presets exist and every

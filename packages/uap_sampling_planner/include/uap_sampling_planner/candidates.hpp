@@ -26,6 +26,7 @@ enum class Longitudinal { velocity_keeping, short_velocity_keeping, position_tar
 struct CandidateInfo {
   CandidateKind kind = CandidateKind::primary;
   double lateral_target_m = 0.0;  ///< end offset d
+  double heading_offset_rad = 0.0; ///< heading against the path where the lateral profile ends (goal heading row; else 0)
   double end_speed_mps = 0.0;     ///< end velocity of the longitudinal profile
   Longitudinal longitudinal = Longitudinal::velocity_keeping;
   double end_time_s = 0.0;        ///< when the profile reaches its end velocity / target
@@ -123,9 +124,19 @@ class CandidateGenerator {
                          double v_limit_mps);
   /// Looks up the reference frame at every step of lon_ into frames_.
   void fill_frames(const core::ReferencePath& reference);
-  /// One candidate on the current lon_ / frames_: lateral quintic to (d_target, 0, 0) over t, or
-  /// over the profile's travelled distance when `lateral_over_s`.
-  void lateral(const FrenetStart& start, const core::State& ego, double d_target_m, bool lateral_over_s,
+  /// Where a lateral profile ends: offset d, heading against the path there, and the arc length
+  /// at which it ends (NaN: at the horizon over t, over the whole travelled distance over s).
+  /// Past its end the offset keeps the end slope (0 for a heading parallel to the path).
+  struct LateralEnd {
+    double d_m = 0.0;
+    double heading_offset_rad = 0.0;
+    double s_end_m = std::numeric_limits<double>::quiet_NaN();
+  };
+  /// The goal heading row's end for the current lon_ / frames_ (see goal_heading_target).
+  [[nodiscard]] LateralEnd goal_heading_end(const GoalTarget& goal) const;
+  /// One candidate on the current lon_ / frames_: lateral quintic to `end` over t, or over the
+  /// travelled distance when `lateral_over_s`.
+  void lateral(const FrenetStart& start, const core::State& ego, const LateralEnd& end, bool lateral_over_s,
                core::Candidate& out, CandidateInfo& info, core::Vec2* headings) const;
 
   SamplingPlannerConfig config_;

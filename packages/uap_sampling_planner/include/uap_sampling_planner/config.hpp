@@ -27,6 +27,7 @@ struct SamplingConfig {
   double short_end_time_s = 1.5;     ///< end time of that family [s]
   int position_targets = 0;          ///< quintic s(t) to points inside the goal area with the goal's speed (0 = stop while the window has not opened)
   bool goal_lateral_target = false;  ///< one more lateral end offset: the goal's (0 when none)
+  bool goal_heading_target = false;  ///< one more lateral row: the goal's offset with an end heading inside its orientation interval, at the goal
 };
 
 struct EmergencyConfig {
@@ -85,6 +86,7 @@ struct SelectionConfig {
   /// Worst tier the normal selection may pick from (valid or collision_check_failed or off_road);
   /// below it the least-risk emergency candidate is taken (status emergency).
   core::CandidateTier min_passing_tier = core::CandidateTier::collision_check_failed;
+  bool fallback_by_risk = false;      ///< in a tier below valid, the least k_r C_r + k_b C_b first, then the total
   bool emergency_in_primary = false;  ///< let the emergency candidates compete in the normal selection
   /// Evaluate C_r only for candidates that can still win: within the tier being selected, in the
   /// order of their cost without C_r (a lower bound, as k_r C_r >= 0), stopping once that bound
@@ -107,7 +109,7 @@ struct SamplingPlannerConfig {
   OutputConfig output;
 
   [[nodiscard]] int horizon_steps() const;     ///< round(horizon_s / dt_s)
-  [[nodiscard]] int lateral_count() const;     ///< lateral_offsets (+ 1 with goal_lateral_target)
+  [[nodiscard]] int lateral_count() const;     ///< lateral_offsets (+ 1 with goal_lateral_target, + 1 with goal_heading_target)
   [[nodiscard]] int longitudinal_count() const;  ///< velocity_samples + current + short_velocity_samples + position_targets
   [[nodiscard]] int primary_count() const;     ///< lateral_count x longitudinal_count
   [[nodiscard]] int emergency_count() const;   ///< 2 x lateral_targets when enabled

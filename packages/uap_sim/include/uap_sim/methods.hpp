@@ -19,7 +19,7 @@ namespace uap::sim {
 
 /// The sampling planner's lattice preset when a method names neither `lattice` nor
 /// `planner_config` (uap_sampling_planner: "paper" or "goal_directed"; README "Planners").
-inline constexpr const char* kDefaultLattice = "paper";
+inline constexpr const char* kDefaultLattice = "goal_directed";
 
 struct MethodSpec {
   std::string name;

@@ -23,6 +23,15 @@ namespace uap::sim {
 [[nodiscard]] double prediction_clearance(const core::Trajectory& trajectory, const core::PredictionSet& predictions,
                                           double ego_length_m);
 
+/// Does the ego's footprint, grown by `margin_m` on every side, overlap an obstacle's box at some
+/// predicted mean (any member and mode) at a state of the trajectory? The obstacle's heading is
+/// that of its mean's displacement (the initial heading while the mean does not move).
+[[nodiscard]] bool overlaps_prediction(const core::Trajectory& trajectory, const core::PredictionSet& predictions,
+                                       double ego_length_m, double ego_width_m, double margin_m);
+
+/// The margin of overlaps_prediction in the refined planner's comparison [m].
+inline constexpr double kRefinedOverlapMargin_m = 0.2;
+
 /// Below this gap to a predicted obstacle the refined trajectory may not come closer than the sampled one [m].
 inline constexpr double kRefinedClearance_m = 5.0;
 
@@ -35,16 +44,26 @@ class RefinedPlanner final : public core::TrajectoryPlanner {
   /// not refined), or with `reason` nlp_failed | cpu_limit (Ipopt did not converge),
   /// infeasible_after_check/<check> (the refined trajectory fails that check of the sampling
   /// planner), riskier_than_sampled (a higher C_r under the method's risk model), closer_than_sampled
-  /// (prediction_clearance below both the sampled plan's and kRefinedClearance_m),
+  /// (prediction_clearance below both the sampled plan's and kRefinedClearance_m), overlaps_prediction
+  /// (its footprint meets a predicted obstacle's box, kRefinedOverlapMargin_m, where the sampled one's does not),
   /// goal_window_within_horizon (not refined: the NLP knows no goal) or worse_than_sampled (its
   /// eq. 4 cost plus comfort_cost is higher) and status `fallback`; otherwise the refined
   /// trajectory, status `ok`.
+  /// When the sampling stage finds no valid candidate while the last cycle executed a refined
+  /// trajectory, that trajectory's rest (from the current time, extended at constant speed and
+  /// heading to the horizon, states[0] = the ego) is scored like a refined one and, when it passes
+  /// every check, executed (status `ok`, reason previous_refined): refinement moved the ego off the
+  /// lattice's states, so the lattice alone may find no escape from where the refined plan leads.
   /// timings.refine_ms is the Ipopt solve.
   [[nodiscard]] core::PlanResult plan(const core::PlanningContext& context) override;
 
  private:
+  /// The rest of last_refined_ from the ego's time as a full-horizon trajectory; empty when none.
+  [[nodiscard]] core::Trajectory continuation(const core::State& ego, int steps) const;
+
   planning::SamplingPlanner sampling_;
   refiner::Refiner refiner_;
+  core::Trajectory last_refined_;  ///< the refined trajectory executed last cycle (empty: none)
 };
 
 }  // namespace uap::sim
