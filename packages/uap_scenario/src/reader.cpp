@@ -12,9 +12,11 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string_view>
+#include <utility>
 
 namespace uap::scenario {
 namespace {
@@ -52,6 +54,11 @@ class Reader {
     const pugi::xml_parse_result res =
         file_ ? doc_.load_buffer_inplace(xml_.data(), size, pugi::parse_default, pugi::encoding_utf8)
               : doc_.load_buffer(xml_.data(), size, pugi::parse_default, pugi::encoding_utf8);
+    if (res.status == pugi::status_no_document_element) {
+      // Plain text, an empty file or a bare XML declaration: nothing was cut short, so no "truncated?".
+      throw ScenarioError(name_ + (size == 0 ? ": the file is empty" : ": no XML element in the file (plain text?)") +
+                          ": not a CommonRoad file, which is XML with a <commonRoad> root");
+    }
     if (!res) {
       const bool at_end = res.offset >= static_cast<std::ptrdiff_t>(size) - 1;
       throw ScenarioError(name_ + ": line " + std::to_string(line_of(res.offset)) + ": malformed XML: " +
@@ -90,6 +97,8 @@ class Reader {
       // Everything else (location, trafficLight, intersection, comments, non-schema elements of
       // commonroad-io fixtures) carries nothing the product uses: skipped on purpose.
     }
+    // Every command needs the road: a file without one is not a scenario the product can use.
+    if (sc_.lanelets.empty()) fail(root, "no <lanelet>: the road network is empty (a scenario needs at least one lanelet)");
     resolve();
     // Writer order (and the 2020a schema's): static, dynamic, environment, phantom. Sorting here
     // makes read -> write -> read give the same model for files that interleave them.
@@ -452,7 +461,34 @@ class Reader {
     Polygon p;
     for (const pugi::xml_node& pt : s.children("point")) p.points.push_back(point(pt));
     if (p.points.size() < 3) fail(s, "has " + std::to_string(p.points.size()) + " points, needs at least 3");
+    if (const auto crossing = crossing_edges(p.points)) {
+      fail(s, "edges " + std::to_string(crossing->first + 1) + " and " + std::to_string(crossing->second + 1) +
+                  " cross: the polygon intersects itself");
+    }
     return p;
+  }
+
+  // Two edges of the closed outline that cross each other properly (touching and collinear overlaps
+  // pass: real files repeat points), or nullopt. O(n^2): shapes have a handful of points.
+  static std::optional<std::pair<std::size_t, std::size_t>> crossing_edges(const std::vector<Vec2>& pts) {
+    std::size_t n = pts.size();
+    if (n > 3 && pts.front() == pts.back()) --n;  // a closing point repeats the first
+    const auto side = [](const Vec2& a, const Vec2& b, const Vec2& c) {
+      const double cross = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+      return (cross > 0.0) - (cross < 0.0);
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2& a = pts[i];
+      const Vec2& b = pts[(i + 1) % n];
+      for (std::size_t j = i + 2; j < n; ++j) {
+        if (i == 0 && j == n - 1) continue;  // neighbours through the closing edge
+        const Vec2& c = pts[j];
+        const Vec2& d = pts[(j + 1) % n];
+        const int s1 = side(a, b, c), s2 = side(a, b, d), s3 = side(c, d, a), s4 = side(c, d, b);
+        if (s1 * s2 < 0 && s3 * s4 < 0) return std::make_pair(i, j);
+      }
+    }
+    return std::nullopt;
   }
 
   static bool is_shape(const pugi::xml_node& n) {
@@ -694,12 +730,21 @@ Scenario read_scenario_string(const std::string& xml, const std::string& name) {
 }
 
 Scenario read_scenario(const std::filesystem::path& file) {
+  std::error_code ec;
+  // A folder opens as a stream whose size reads as huge: without this check, std::bad_alloc.
+  if (std::filesystem::is_directory(file, ec)) {
+    throw ScenarioError(file.string() + ": is a folder, not a CommonRoad file (give one .xml file)");
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ScenarioError(file.string() + ": cannot open for reading");
   std::string xml;
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0) throw ScenarioError(file.string() + ": cannot read");
+  if (size > kMaxScenarioBytes) {
+    throw ScenarioError(file.string() + ": the file has " + std::to_string(size >> 20) + " MiB, more than the " +
+                        std::to_string(kMaxScenarioBytes >> 20) + " MiB a CommonRoad scenario may have here");
+  }
   xml.resize(static_cast<std::size_t>(size));
   in.seekg(0, std::ios::beg);
   in.read(xml.data(), size);

@@ -58,7 +58,51 @@ TEST(BadInput, MalformedXmlGivesTheLine) {
   expect_error(xml, {"malformed XML", "line "});
   expect_error("<commonRoad commonRoadVersion=\"2020a\" timeStepSize=\"0.1\">\n<lanelet id=\"1\">\n</lanlet>\n</commonRoad>",
                {"line 3", "malformed XML"});
-  expect_error("", {"malformed XML"});
+}
+
+TEST(BadInput, EmptyOrPlainTextIsNotACommonRoadFile) {
+  expect_error("", {"the file is empty", "not a CommonRoad file"});
+  expect_error("<?xml version=\"1.0\"?>\n", {"no XML element", "not a CommonRoad file"});
+  try {
+    (void)read_scenario_string("a few notes\nin plain text\n", "notes.xml");
+    ADD_FAILURE() << "no ScenarioError for plain text";
+  } catch (const ScenarioError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("notes.xml: no XML element in the file"), std::string::npos) << msg;
+    EXPECT_EQ(msg.find("truncated"), std::string::npos) << "nothing was cut short: " << msg;
+  }
+}
+
+TEST(BadInput, FolderIsNotAFile) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "uap_bad_input_folder.xml";
+  std::filesystem::create_directories(dir);
+  try {
+    (void)read_scenario(dir);
+    ADD_FAILURE() << "no ScenarioError for a folder";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a folder, not a CommonRoad file"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(dir);
+}
+
+TEST(BadInput, NoLaneletIsNoRoad) {
+  expect_error(doc(dynamic_obstacle(kStateOk)), {"commonRoad (line 2)", "no <lanelet>: the road network is empty"});
+}
+
+TEST(BadInput, SelfIntersectingPolygon) {
+  const std::string bow_tie = R"(
+  <dynamicObstacle id="7">
+    <type>car</type>
+    <shape><polygon><point><x>-2</x><y>-1</y></point><point><x>2</x><y>1</y></point><point><x>2</x><y>-1</y></point><point><x>-2</x><y>1</y></point></polygon></shape>)" +
+                              kStateOk + "\n  </dynamicObstacle>";
+  expect_error(doc(kLaneletOk + bow_tie), {"dynamicObstacle 7", "shape/polygon", "edges 1 and 3 cross: the polygon intersects itself"});
+  // A closed outline (the first point repeated) and a square are fine.
+  const std::string square = R"(
+  <dynamicObstacle id="7">
+    <type>car</type>
+    <shape><polygon><point><x>-2</x><y>-1</y></point><point><x>2</x><y>-1</y></point><point><x>2</x><y>1</y></point><point><x>-2</x><y>1</y></point><point><x>-2</x><y>-1</y></point></polygon></shape>)" +
+                             kStateOk + "\n  </dynamicObstacle>";
+  EXPECT_NO_THROW((void)read_scenario_string(doc(kLaneletOk + square), "square.xml"));
 }
 
 TEST(BadInput, WrongRootElement) { expect_error("<scenario/>", {"scenario", "expected <commonRoad>"}); }
@@ -208,6 +252,7 @@ TEST(BadInput, ObstacleTypeOutsideTheVocabulary) {
   expect_error(xml, {"dynamicObstacle 7 (line 3)", "type (line 4)", "obstacle type 'spaceship' is not in the CommonRoad vocabulary"});
   std::string unknown = xml;
   unknown.replace(unknown.find("spaceship"), 9, "unknown");
+  unknown.insert(unknown.find("\n  <dynamicObstacle"), kLaneletOk);  // a scenario needs a road
   EXPECT_NO_THROW((void)read_scenario_string(unknown, "unknown.xml"));
 }
 

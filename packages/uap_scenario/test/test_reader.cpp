@@ -236,6 +236,10 @@ TEST(Reader, UnknownElementsAreSkipped) {
 
 TEST(Reader, PointMassStateVelocityComponents) {
   const std::string xml = R"(<commonRoad commonRoadVersion="2018b" timeStepSize="0.1" benchmarkID="X">
+    <lanelet id="1">
+      <leftBound><point><x>0</x><y>3</y></point><point><x>10</x><y>3</y></point></leftBound>
+      <rightBound><point><x>0</x><y>0</y></point><point><x>10</x><y>0</y></point></rightBound>
+    </lanelet>
     <obstacle id="1"><role>dynamic</role><type>car</type>
       <shape><rectangle><length>4</length><width>2</width></rectangle></shape>
       <initialState><position><point><x>0</x><y>0</y></point></position><orientation><exact>0</exact></orientation>

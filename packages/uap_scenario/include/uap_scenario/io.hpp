@@ -3,6 +3,7 @@
 
 #include "uap_scenario/model.hpp"
 
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,10 @@ class ScenarioError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// The largest file read_scenario reads (the largest real scenarios have a few MB; the parsed
+/// document needs several times the file's size in memory).
+inline constexpr std::int64_t kMaxScenarioBytes = std::int64_t{256} << 20;
 
 /// Reads a CommonRoad file of any supported version. Times in seconds (2017a/2018a) become steps;
 /// old-style obstacles get their first trajectory state as the initial state. Elements the
