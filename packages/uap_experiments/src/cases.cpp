@@ -42,7 +42,9 @@ CaseReport run_case(const CaseRequest& q) {
     sim::SimulationResult full;
     const ScenarioResult r = evaluate_one(q.scenario, specs[i], q.runs[i].planner, perception, nullptr, &full);
     if (r.outcome == "error" || r.outcome == "skipped") {
-      throw std::runtime_error(q.scenario.string() + ": method " + q.runs[i].method + ": " + r.error);
+      // Errors from the method registry already begin "method NAME: "; say it once.
+      const std::string prefix = "method " + q.runs[i].method + ": ";
+      throw std::runtime_error(q.scenario.string() + ": " + (r.error.rfind(prefix, 0) == 0 ? "" : prefix) + r.error);
     }
     CaseRow row;
     row.label = q.runs[i].label;

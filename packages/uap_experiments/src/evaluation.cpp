@@ -40,6 +40,12 @@ std::vector<fs::path> list_scenarios(const fs::path& dir_or_list) {
   }
   std::ifstream in(dir_or_list);
   if (!in) throw std::runtime_error(dir_or_list.string() + ": neither a folder nor a readable list file");
+  // One scenario file (*.xml, or any file that starts as XML does) is a suite of its own: read as a
+  // list, its first line would be taken for a path.
+  in >> std::ws;
+  if (dir_or_list.extension() == ".xml" || in.peek() == '<') return {dir_or_list};
+  in.clear();
+  in.seekg(0);
   int line_no = 0;
   for (std::string line; std::getline(in, line);) {
     ++line_no;

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <random>
 #include <set>
@@ -27,6 +28,20 @@ namespace {
 
 [[noreturn]] void bad(const fs::path& file, const std::string& where, const std::string& what) {
   throw std::invalid_argument(file.string() + ": " + where + ": " + what);
+}
+
+/// A misspelt key would otherwise be ignored and its default used without a word.
+void only_keys(const YAML::Node& n, const fs::path& file, const std::string& where,
+               std::initializer_list<const char*> keys) {
+  if (!n || !n.IsMap()) return;
+  for (const auto& kv : n) {
+    const auto key = kv.first.as<std::string>();
+    if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; })) {
+      std::string known;
+      for (const char* k : keys) known += (known.empty() ? "" : ", ") + std::string(k);
+      bad(file, where, "unknown key '" + key + "' (known: " + known + ")");
+    }
+  }
 }
 
 std::vector<std::string> strings(const YAML::Node& n, const fs::path& file, const std::string& where) {
@@ -75,6 +90,13 @@ YAML::Node overlay(const YAML::Node& base, const YAML::Node& over) {
   return out;
 }
 
+/// " (the file looks like XML: a scenario? ...)" when the file's first character is '<', else "".
+std::string xml_hint(const fs::path& file) {
+  std::ifstream in(file);
+  in >> std::ws;
+  return in.peek() == '<' ? " (the file looks like XML: a CommonRoad scenario? an experiment plan is YAML)" : "";
+}
+
 /// A plan file, with `base: OTHER.yaml` resolved: the other plan (relative to this file's folder)
 /// with this file's `experiments` laid over it (so a sample plan names only what it changes).
 YAML::Node load_plan_yaml(const fs::path& file, int depth) {
@@ -82,8 +104,14 @@ YAML::Node load_plan_yaml(const fs::path& file, int depth) {
   try {
     root = YAML::LoadFile(file.string());
   } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(file.string() + ": " + e.what());
+    throw std::invalid_argument(file.string() + ": " + e.what() + xml_hint(file));
   }
+  if (!root.IsMap()) {
+    bad(file, "top level", std::string("is ") + (root.IsScalar() ? "plain text" : root.IsSequence() ? "a list" : "empty") +
+                               ", not a map: an experiment plan is YAML with an `experiments:` map (scenarios/experiments/paper.yaml)" +
+                               xml_hint(file));
+  }
+  only_keys(root, file, "top level", {"base", "experiments"});
   const YAML::Node base = root["base"];
   if (!base) return root;
   if (depth >= 4) bad(file, "base", "plans based on plans more than 4 deep (a cycle?)");
@@ -131,10 +159,14 @@ fs::path ExperimentCell::dir(const fs::path& out, bool quick) const {
   return out / (quick ? "cells-quick" : "cells") / suite / perception / planner / method;
 }
 
-ExperimentPlan load_experiment_plan(const fs::path& file) {
+namespace {
+
+ExperimentPlan read_experiment_plan(const fs::path& file) {
   const YAML::Node root = load_plan_yaml(file, 0);
   const YAML::Node top = root["experiments"];
   if (!top || !top.IsMap()) bad(file, "experiments", "missing (the plan's top-level map)");
+  only_keys(top, file, "experiments",
+            {"methods_file", "bootstrap_samples", "bootstrap_seed", "suites", "tables", "prediction", "cases"});
   ExperimentPlan plan;
   plan.file = file;
   if (top["methods_file"]) plan.methods_file = relative_to(file, top["methods_file"].as<std::string>());
@@ -150,9 +182,11 @@ ExperimentPlan load_experiment_plan(const fs::path& file) {
     const std::string where = "suites." + s.name;
     const YAML::Node n = kv.second;
     if (!n.IsMap()) bad(file, where, "must be a map");
+    only_keys(n, file, where, {"scenarios", "generate", "split", "optional", "quick_count", "every"});
     if (n["scenarios"]) s.scenarios = relative_to(file, n["scenarios"].as<std::string>());
     if (const YAML::Node g = n["generate"]) {
       s.generate = true;
+      only_keys(g, file, where + ".generate", {"count", "seed"});
       s.count = g["count"].as<int>(0);
       s.seed = g["seed"].as<std::uint64_t>(0);
       if (s.count < 1) bad(file, where + ".generate.count", "must be >= 1");
@@ -182,6 +216,7 @@ ExperimentPlan load_experiment_plan(const fs::path& file) {
     if (t.name.empty()) bad(file, "tables", "a table without a name");
     if (!names.insert(t.name).second) bad(file, "tables." + t.name, "name used twice");
     const std::string where = "tables." + t.name;
+    only_keys(n, file, where, {"name", "title", "suites", "planners", "perceptions", "quick", "paper_suite", "rows"});
     t.title = n["title"].as<std::string>(t.name);
     t.suites = strings(n["suites"], file, where + ".suites");
     t.planners = strings(n["planners"], file, where + ".planners");
@@ -214,6 +249,7 @@ ExperimentPlan load_experiment_plan(const fs::path& file) {
       row.method = r["method"].as<std::string>("");
       row.label = r["label"].as<std::string>(row.method);
       const std::string rw = where + ".rows." + row.label;
+      only_keys(r, file, rw, {"method", "label", "paper"});
       if (row.method.empty()) bad(file, rw, "no method");
       try {
         (void)methods.spec(row.method);
@@ -238,6 +274,7 @@ ExperimentPlan load_experiment_plan(const fs::path& file) {
   if (const YAML::Node p = top["prediction"]) {
     PredictionTableSpec t;
     if (!p.IsMap()) bad(file, "prediction", "must be a map {models, suites, paper}");
+    only_keys(p, file, "prediction", {"name", "title", "models", "suites", "paper"});
     t.name = p["name"].as<std::string>(t.name);
     t.title = p["title"].as<std::string>(t.title);
     for (const auto& m : strings(p["models"], file, "prediction.models")) {
@@ -248,6 +285,7 @@ ExperimentPlan load_experiment_plan(const fs::path& file) {
     for (const auto& n : p["suites"]) {
       PredictionSuiteSpec q;
       q.suite = n["suite"].as<std::string>("");
+      only_keys(n, file, "prediction.suites." + q.suite, {"suite", "stride", "max_samples_per_scenario"});
       q.stride_steps = n["stride"].as<int>(q.stride_steps);
       q.max_samples_per_scenario = n["max_samples_per_scenario"].as<int>(0);
       if (!suite_names.count(q.suite)) bad(file, "prediction.suites", "unknown suite '" + q.suite + "'");
@@ -270,11 +308,13 @@ ExperimentPlan load_experiment_plan(const fs::path& file) {
       c.name = n["name"].as<std::string>("");
       const std::string where = "cases." + c.name;
       if (c.name.empty()) bad(file, "cases", "every case needs a name");
+      only_keys(n, file, where, {"name", "title", "suite", "scenario", "select", "methods", "planner", "perception"});
       c.title = n["title"].as<std::string>(c.name);
       c.suite = n["suite"].as<std::string>("");
       if (!suite_names.count(c.suite)) bad(file, where + ".suite", "unknown suite '" + c.suite + "'");
       c.scenario = n["scenario"].as<std::string>("");
       if (const YAML::Node sel = n["select"]) {
+        only_keys(sel, file, where + ".select", {"succeeds", "fails"});
         c.succeeds = sel["succeeds"].as<std::string>("");
         c.fails = strings(sel["fails"], file, where + ".select.fails");
       }
@@ -292,6 +332,17 @@ ExperimentPlan load_experiment_plan(const fs::path& file) {
     }
   }
   return plan;
+}
+
+}  // namespace
+
+ExperimentPlan load_experiment_plan(const fs::path& file) {
+  try {
+    return read_experiment_plan(file);
+  } catch (const YAML::Exception& e) {
+    // A value of the wrong type (yaml-cpp's "bad conversion" at its line and column).
+    throw std::invalid_argument(file.string() + ": " + e.what());
+  }
 }
 
 std::vector<ExperimentCell> experiment_cells(const ExperimentPlan& plan) {

@@ -19,8 +19,10 @@
 
 namespace uap::experiments {
 
-/// A folder (every `*.xml` that is not a `*.solution.xml`, sorted by name) or a list file (one
-/// path per line, relative to the list's folder; `#` comments). Throws std::runtime_error.
+/// A folder (every `*.xml` that is not a `*.solution.xml`, sorted by name), one scenario file
+/// (`*.xml`, or a file whose first character is `<`) or a list file (one path per line, a relative
+/// one read against the list's folder, not the working directory; `#` comments). Throws
+/// std::runtime_error.
 [[nodiscard]] std::vector<std::filesystem::path> list_scenarios(const std::filesystem::path& dir_or_list);
 
 /// The i-th (1-based) of n disjoint parts: every n-th scenario starting at i-1. Throws
