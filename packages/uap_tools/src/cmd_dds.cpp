@@ -7,6 +7,9 @@
 #include "uap_dds/launch.hpp"
 #include "uap_dds/nodes.hpp"
 #include "uap_dds/session.hpp"
+#include "uap_scenario/io.hpp"
+#include "uap_sim/methods.hpp"
+#include "uap_sim/perception.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -55,6 +58,14 @@ int run_dds(const DdsRunArgs& a) {
   dds::LaunchRequest req;
   try {
     if (!fs::exists(a.file)) throw std::runtime_error(a.file + ": no such file");
+    // What the nodes would find wrong, found here: otherwise a bad scenario or planner ends one node
+    // at once and the others wait out the start-up timeout and blame the domain id (exit 1 after 20 s).
+    check_planner_type(a.planner);
+    const scenario::Scenario sc = scenario::read_scenario(a.file);
+    if (sc.planning_problems.empty()) throw std::runtime_error(a.file + ": no planning problem");
+    const auto reg = sim::MethodRegistry::load(a.methods_file.empty() ? sim::MethodRegistry::default_file() : fs::path(a.methods_file));
+    (void)sim::instantiate(reg.spec(a.method), {&sc, a.file, sc.planning_problems.front().id}, a.planner);
+    (void)sim::perception_preset(a.perception);
     req.options.scenario = a.file;
     req.options.method = a.method;
     req.options.planner = a.planner;

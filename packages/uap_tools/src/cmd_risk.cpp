@@ -8,7 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -18,6 +20,9 @@
 
 namespace uap::tools {
 namespace {
+
+/// A risk case is one planning cycle's numbers: a few hundred kB at most.
+constexpr std::uintmax_t kMaxCaseBytes = std::uintmax_t{64} << 20;
 
 struct RiskArgs {
   std::string file;
@@ -31,8 +36,15 @@ std::string read_case_text(const std::string& file) {
     ss << std::cin.rdbuf();
     return ss.str();
   }
+  std::error_code ec;
+  // A folder opens as an empty stream: the JSON parser would say only "unexpected end of input".
+  if (std::filesystem::is_directory(file, ec)) throw std::runtime_error("is a folder, not a JSON risk case");
   std::ifstream in(file);
   if (!in) throw std::runtime_error("cannot open the file");
+  if (const auto size = std::filesystem::file_size(file, ec); !ec && size > kMaxCaseBytes) {
+    throw std::runtime_error("the file has " + std::to_string(size >> 20) + " MiB, more than the " +
+                             std::to_string(kMaxCaseBytes >> 20) + " MiB a risk case may have");
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -84,10 +96,13 @@ int run_risk(const RiskArgs& a) {
   nlohmann::json report;
   try {
     const std::string text = read_case_text(a.file);
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+      throw std::invalid_argument("the file is empty: a risk case is a JSON object (packages/uap_risk/README.md)");
+    }
     nlohmann::json input;
     try {
       input = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e999
       throw std::invalid_argument(std::string("not valid JSON: ") + e.what());
     }
     report = risk::evaluate_case(input);

@@ -6,6 +6,7 @@
 
 #include "uap_scenario/io.hpp"
 
+#include <algorithm>
 #include <iostream>
 #include <string>
 
@@ -45,9 +46,25 @@ struct RenderArgs {
   int step = 0;
 };
 
+/// The last time step the scenario says anything about: an obstacle's last state or occupancy, or a
+/// goal's time interval end.
+int last_step(const scenario::Scenario& sc) {
+  int last = 0;
+  for (const auto& o : sc.obstacles) last = std::max(last, o.last_step());
+  for (const auto& pp : sc.planning_problems) {
+    for (const auto& g : pp.goals) last = std::max(last, g.time_step.hi);
+  }
+  return last;
+}
+
 int run_render(const RenderArgs& a) {
   return run_command("render", [&] {
     const auto sc = scenario::read_scenario(a.file);
+    // A step past the scenario's end would draw the road without a single obstacle, silently.
+    if (const int last = last_step(sc); a.step < 0 || a.step > last) {
+      throw std::invalid_argument("--step " + std::to_string(a.step) + ": " + a.file + " has time steps 0 to " +
+                                  std::to_string(last) + " (its last obstacle state or goal time)");
+    }
     viz::RenderOptions opt;
     opt.step = a.step;
     viz::render_scenario(sc, a.out, opt);
@@ -67,7 +84,7 @@ void add_scenario_commands(CLI::App& app, std::vector<Command>& out) {
                                        run_render);
   render->add_option("FILE", r->file, "CommonRoad XML file")->required();
   render->add_option("--out", r->out, "output picture, .png or .svg")->required();
-  render->add_option("--step", r->step, "time step whose obstacle states are drawn (default 0)");
+  render->add_option("--step", r->step, "time step whose obstacle states are drawn, 0 to the scenario's last (default 0)");
 }
 
 }  // namespace uap::tools

@@ -55,7 +55,7 @@ int run_generate(const GenerateArgs& a) {
     generator::DatasetRequest req;
     req.out = a.out;
     req.seed = a.seed;
-    req.jobs = std::max(1, a.jobs);
+    req.jobs = a.jobs;  // >= 1: add_jobs_option checks it
     req.kinds = generator::parse_kinds(a.kinds);
     req.config = a.config.empty() ? generator::GeneratorConfig{} : generator::load_generator_config(a.config);
     if (!a.preset.empty()) {
@@ -98,6 +98,7 @@ struct RunArgs {
 
 int run_run(const RunArgs& a) {
   return run_command("run", [&] {
+    check_planner_type(a.planner);
     const auto reg = sim::MethodRegistry::load(a.methods_file.empty() ? sim::MethodRegistry::default_file() : fs::path(a.methods_file));
     sim::MethodSpec method = reg.spec(a.method);
     if (!a.lattice.empty()) method.params["lattice"] = a.lattice;
@@ -168,6 +169,7 @@ int run_compare(const CompareArgs& a) {
     const std::vector<std::string> methods = split_list(a.methods);
     std::vector<std::string> planners = split_list(a.planners);
     if (methods.empty()) throw std::invalid_argument("--method: give at least one method");
+    for (const std::string& p : planners) check_planner_type(p);
     if (planners.empty()) planners.push_back("");
     for (const std::string& m : methods) {
       for (const std::string& p : planners) q.runs.push_back({planners.size() > 1 ? m + " / " + p : m, m, p});
@@ -215,8 +217,12 @@ void print_summary(const std::vector<experiments::Summary>& s, bool json) {
 
 int run_evaluate(const EvaluateArgs& a) {
   return run_command("evaluate", [&] {
+    check_planner_type(a.planner);
     experiments::EvaluationRequest req;
     req.scenarios = experiments::list_scenarios(a.scenarios);
+    // Every file is read once before anything runs: a bad one stops here with exit 2 and its message,
+    // not as an error row after hours of the others.
+    for (const auto& f : req.scenarios) (void)scenario::read_scenario(f);
     std::vector<std::string> dropped;
     if (!a.keep_duplicates) req.scenarios = experiments::drop_duplicate_benchmarks(req.scenarios, &dropped);
     for (const auto& d : dropped) std::cerr << "uap evaluate: dropped " << d << "\n";
@@ -231,7 +237,7 @@ int run_evaluate(const EvaluateArgs& a) {
     req.methods = split_list(a.methods);
     req.planner = a.planner;
     req.perception = a.perception;
-    req.jobs = std::max(1, a.jobs);
+    req.jobs = a.jobs;  // >= 1: add_jobs_option checks it
     req.methods_file = a.methods_file;
     req.progress = !a.quiet;
     req.planning_problem = a.planning_problem;
@@ -296,7 +302,7 @@ int run_experiments(const ExperimentsArgs& a) {
     experiments::ExperimentOptions o;
     o.out = a.out;
     o.quick = a.quick;
-    o.jobs = std::max(1, a.jobs);
+    o.jobs = a.jobs;  // >= 1: add_jobs_option checks it
     o.progress = !a.quiet;
     o.tables_only = a.tables_only;
     o.suites = a.suites;
@@ -383,7 +389,8 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
 
   const auto [ev, e] = add_command(app, out, "evaluate", "evaluate scenarios x methods; results.csv, summary.json, summary.md",
                                    run_evaluate);
-  ev->add_option("--scenarios", e->scenarios, "folder of scenarios or a list file")->required();
+  ev->add_option("--scenarios", e->scenarios, "folder of scenarios (*.xml), one scenario file (.xml), or a list file: one path per line, "
+                 "a relative one read against the list's folder (not the working directory), # comments")->required();
   ev->add_option("--method", e->methods, "method name(s), comma separated")->required();
   add_planner_option(*ev, e->planner);
   add_perception_option(*ev, e->perception);

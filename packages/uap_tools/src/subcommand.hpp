@@ -50,7 +50,11 @@ void add_perception_option(CLI::App& cmd, std::string& perception,
 /// --methods: the methods file.
 void add_methods_file_option(CLI::App& cmd, std::string& file);
 
-/// --jobs: how many worker processes.
+/// Throws std::invalid_argument naming `planner` and the registered planner types unless it is one
+/// of them ("" = each method's own: fine). Commands call it before they run anything.
+void check_planner_type(const std::string& planner);
+
+/// --jobs: how many worker processes (a whole number >= 1; anything else is a usage error).
 void add_jobs_option(CLI::App& cmd, int& jobs, const std::string& help = "worker processes (default 1)");
 
 }  // namespace uap::tools
