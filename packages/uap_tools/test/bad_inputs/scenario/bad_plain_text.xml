@@ -1,0 +1,2 @@
+Scenario notes, not a scenario:
+the T-junction with the parked van, 40 m ahead.

@@ -1,0 +1,3 @@
+# A misspelt key: startup instead of startup_s.
+timeouts:
+  startup: 5

@@ -1,0 +1,3 @@
+# Unbalanced flow sequence: not YAML.
+experiments:
+  suites: {one: {scenarios: [../scenario/valid_minimal.xml}
