@@ -233,6 +233,18 @@ TEST_F(BadInputs, AMethodErrorIsPrefixedOnce) {
              {f, "method cv: planner type 'nowhere' is not available"}, {tmp_ / "cmp"}, {"method cv: method cv:"});
 }
 
+TEST_F(BadInputs, AnUnknownPredictorTypeIsNamed) {
+  // The message names the method and the type but not the methods file: uap_sim's instantiate
+  // (bad_inputs/README.md, open), and evaluate still turns it into error rows.
+  const std::string f = scenario("valid_minimal.xml").string();
+  const std::string m = " --methods " + (kCatalogue / "yaml" / "methods_unknown_type.yaml").string();
+  const std::vector<std::string> parts = {"method cv", "predictor type 'constant_velocity_typo' is not available (have: "};
+  expect_bad("run " + f + " --method cv" + m + " --render " + (tmp_ / "run").string(), parts, {tmp_ / "run"});
+  expect_bad("compare " + f + " --method cv" + m + " --out " + (tmp_ / "cmp").string(), parts, {tmp_ / "cmp"},
+             {"method cv: method cv:"});
+  expect_bad("dds-run " + f + " --method cv --domain 151" + m, parts, {}, {"domain id"});
+}
+
 TEST_F(BadInputs, JobsMustBeAtLeastOne) {
   const std::string f = scenario("valid_minimal.xml").string();
   for (const std::string jobs : {"0", "-3", "two"}) {
