@@ -167,7 +167,7 @@ ExperimentPlan read_experiment_plan(const fs::path& file) {
   const YAML::Node top = root["experiments"];
   if (!top || !top.IsMap()) bad(file, "experiments", "missing (the plan's top-level map)");
   only_keys(top, file, "experiments",
-            {"methods_file", "bootstrap_samples", "bootstrap_seed", "suites", "tables", "prediction", "cases"});
+            {"methods_file", "bootstrap_samples", "bootstrap_seed", "lattice", "suites", "tables", "prediction", "cases"});
   ExperimentPlan plan;
   plan.file = file;
   if (top["methods_file"]) plan.methods_file = relative_to(file, top["methods_file"].as<std::string>());
