@@ -251,23 +251,38 @@ TEST(Methods, TheRefinedPlannerKeepsItsOwnEscapeOnTheRealOvertaking) {
   EXPECT_EQ(refined.outcome, "success") << refined.failure_cause << " at step " << refined.outcome_step;
 }
 
-TEST(Methods, OverlapsPredictionMeetsTheObstaclesBoxAtTheSameStep) {
+namespace {
+
+/// A 4 m x 2 m car predicted at t0 = 1 s for 3 steps of 0.1 s at means x0 + vx t, y (t = 0, 1, 2),
+/// and an ego trajectory of 4 states from t0 at x = ex0 + evx k.
+struct PredictedPair {
   uap::core::PredictionSet ps;
-  ps.t0_s = 1.0;
-  ps.dt_s = 0.1;
+  uap::core::Trajectory tr;
+};
+PredictedPair predicted_pair(double x0, double vx, double y, double ex0, double evx) {
+  PredictedPair p;
+  p.ps.t0_s = 1.0;
+  p.ps.dt_s = 0.1;
   uap::core::ObstaclePrediction o(7, uap::core::ObstacleType::car, 4.0, 2.0, 1, 1, 3);
   o.set_weight(0, 0, 1.0);
   o.set_initial_heading(0.0);
-  for (int t = 0; t < 3; ++t) o.at(0, 0, t).mean = uap::core::Vec2(10.0 + 1.0 * t, 2.4);  // beside the ego's path
-  ps.obstacles.push_back(o);
-  uap::core::Trajectory tr;
-  tr.dt_s = 0.1;
+  for (int t = 0; t < 3; ++t) o.at(0, 0, t).mean = uap::core::Vec2(x0 + vx * t, y);
+  p.ps.obstacles.push_back(o);
+  p.tr.dt_s = 0.1;
   for (int k = 0; k <= 3; ++k) {
     uap::core::State s;
     s.t_s = 1.0 + 0.1 * k;
-    s.x = 8.0 + 2.0 * k;  // 8 .. 14, closing in on the obstacle from behind
-    tr.states.push_back(s);
+    s.x = ex0 + evx * k;
+    p.tr.states.push_back(s);
   }
+  return p;
+}
+
+}  // namespace
+
+TEST(Methods, OverlapsPredictionMeetsTheObstaclesBoxAtTheSameStep) {
+  // The car beside the ego's path (y = 2.4), the ego (8 .. 14) closing in on it from behind.
+  auto [ps, tr] = predicted_pair(10.0, 1.0, 2.4, 8.0, 2.0);
   // Lateral gap between the boxes: 2.4 - (1.0 + 0.9) = 0.5 m (ego 4.5 x 1.8).
   EXPECT_FALSE(sim::overlaps_prediction(tr, ps, 4.5, 1.8, 0.2));
   EXPECT_TRUE(sim::overlaps_prediction(tr, ps, 4.5, 1.8, 0.6));
@@ -280,20 +295,8 @@ TEST(Methods, OverlapsPredictionMeetsTheObstaclesBoxAtTheSameStep) {
 }
 
 TEST(Methods, PredictionClearanceIsTheGapToThePredictedMeansAtTheSameSteps) {
-  uap::core::PredictionSet ps;
-  ps.t0_s = 1.0;
-  ps.dt_s = 0.1;
-  uap::core::ObstaclePrediction o(7, uap::core::ObstacleType::car, 4.0, 2.0, 1, 1, 3);
-  o.set_weight(0, 0, 1.0);
-  for (int t = 0; t < 3; ++t) o.at(0, 0, t).mean = uap::core::Vec2(20.0 - 2.0 * t, 0.0);  // 20, 18, 16 at t0 + 0.1 .. 0.3
-  ps.obstacles.push_back(o);
-  uap::core::Trajectory tr;
-  for (int k = 0; k <= 3; ++k) {
-    uap::core::State s;
-    s.t_s = 1.0 + 0.1 * k;
-    s.x = 1.0 * k;  // 0 .. 3
-    tr.states.push_back(s);
-  }
+  // means 20, 18, 16 at t0 + 0.1 .. 0.3; the ego at 0 .. 3
+  auto [ps, tr] = predicted_pair(20.0, -2.0, 0.0, 0.0, 1.0);
   // closest at k = 3: 16 - 3 = 13 m between centres, minus (4.5 + 4) / 2
   EXPECT_NEAR(sim::prediction_clearance(tr, ps, 4.5), 13.0 - 4.25, 1e-9);
   ps.obstacles.clear();

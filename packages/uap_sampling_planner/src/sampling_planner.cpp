@@ -174,30 +174,36 @@ int SamplingPlanner::select(const core::PlanningContext& ctx, bool with_risk, co
   const std::size_t n_primary = static_cast<std::size_t>(details_.primary_count);
   const std::size_t n = candidates_.size();
   const bool lazy = with_risk && config_.selection.lazy_risk;
+  // The least harmful of [lo, hi) (only `tier`, unless it is null): best tier first, then the least
+  // k_r C_r + k_b C_b, then the total cost.
+  const auto least_harmful = [&](std::size_t lo, std::size_t hi, const core::CandidateTier* tier) {
+    const auto harm = [&](const core::Candidate& c) {
+      return config_.cost.k_risk * c.cost.risk + config_.cost.k_boundary * c.cost.boundary;
+    };
+    int best = -1;
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (tier != nullptr && candidates_[i].tier != *tier) continue;
+      evaluate_cost(i, ctx, with_risk);
+      if (best < 0) {
+        best = static_cast<int>(i);
+        continue;
+      }
+      const core::Candidate& a = candidates_[i];
+      const core::Candidate& b = candidates_[static_cast<std::size_t>(best)];
+      const double ra = harm(a), rb = harm(b);
+      if (a.tier < b.tier || (a.tier == b.tier && (ra < rb || (ra == rb && a.cost.total < b.cost.total)))) {
+        best = static_cast<int>(i);
+      }
+    }
+    return best;
+  };
   // The least total of the tier, the lowest index among equal totals. Lazily: in the order of the
   // totals without C_r (fl(k_r C_r + x) >= x, as rounding is monotone), until that bound exceeds
   // the best total; a candidate not reached cannot beat or tie it.
-  const auto harm = [&](const core::Candidate& c) {
-    return config_.cost.k_risk * c.cost.risk + config_.cost.k_boundary * c.cost.boundary;
-  };
   const auto best_in = [&](std::size_t lo, std::size_t hi, core::CandidateTier tier) {
-    if (tier != core::CandidateTier::valid && config_.selection.fallback_by_risk) {
-      // A tier that failed a check: the least k_r C_r + k_b C_b first (the candidate that comes
-      // least close to what it failed), then the total.
-      int best = -1;
-      for (std::size_t i = lo; i < hi; ++i) {
-        if (candidates_[i].tier != tier) continue;
-        evaluate_cost(i, ctx, with_risk);
-        if (best < 0) {
-          best = static_cast<int>(i);
-          continue;
-        }
-        const core::Candidate& a = candidates_[i];
-        const core::Candidate& b = candidates_[static_cast<std::size_t>(best)];
-        if (harm(a) < harm(b) || (harm(a) == harm(b) && a.cost.total < b.cost.total)) best = static_cast<int>(i);
-      }
-      return best;
-    }
+    // A tier that failed a check, with fallback_by_risk: the candidate that comes least close to
+    // what it failed.
+    if (tier != core::CandidateTier::valid && config_.selection.fallback_by_risk) return least_harmful(lo, hi, &tier);
     order_.clear();
     for (std::size_t i = lo; i < hi; ++i) {
       if (candidates_[i].tier != tier) continue;
@@ -248,22 +254,7 @@ int SamplingPlanner::select(const core::PlanningContext& ctx, bool with_risk, co
   }
   // Nothing passed: the least-risk emergency candidate (best tier first, then k_r C_r + k_b C_b,
   // then total cost); without emergency candidates the primary ones stand in.
-  const std::size_t lo = n > n_primary ? n_primary : 0;
-  int best = -1;
-  for (std::size_t i = lo; i < n; ++i) {
-    evaluate_cost(i, ctx, with_risk);
-    if (best < 0) {
-      best = static_cast<int>(i);
-      continue;
-    }
-    const core::Candidate& a = candidates_[i];
-    const core::Candidate& b = candidates_[static_cast<std::size_t>(best)];
-    const double ra = config_.cost.k_risk * a.cost.risk + config_.cost.k_boundary * a.cost.boundary;
-    const double rb = config_.cost.k_risk * b.cost.risk + config_.cost.k_boundary * b.cost.boundary;
-    if (a.tier < b.tier || (a.tier == b.tier && (ra < rb || (ra == rb && a.cost.total < b.cost.total)))) {
-      best = static_cast<int>(i);
-    }
-  }
+  const int best = least_harmful(n > n_primary ? n_primary : 0, n, nullptr);
   result.status = core::PlanStatus::emergency;
   if (best >= 0 && candidates_[static_cast<std::size_t>(best)].tier == core::CandidateTier::infeasible) {
     // An infeasible candidate is not a motion: past its first infeasible step it holds the last
