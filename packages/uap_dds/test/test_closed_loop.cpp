@@ -23,12 +23,14 @@ namespace fs = std::filesystem;
 const fs::path kRepo = UAP_REPO_ROOT;
 const fs::path kMethods = kRepo / "scenarios" / "experiments" / "methods.yaml";
 
-LaunchRequest request(const fs::path& file, const std::string& method, int domain, const std::string& perception = "ideal") {
+LaunchRequest request(const fs::path& file, const std::string& method, int domain, const std::string& perception = "ideal",
+                      const std::string& planner = "") {
   LaunchRequest r;
   r.node_dir = UAP_DDS_NODE_DIR;
   r.options.scenario = file;
   r.options.method = method;
   r.options.perception = perception;
+  r.options.planner = planner;
   r.options.methods_file = kMethods;
   r.options.domain_id = domain;
   r.options.timeouts.startup_s = 30.0;
@@ -52,6 +54,7 @@ struct Case {
   fs::path file;
   std::string method;
   std::string perception;
+  std::string planner;  ///< "" = the method's
 };
 
 class Equivalence : public ::testing::TestWithParam<std::pair<Case, int>> {};
@@ -62,11 +65,11 @@ TEST_P(Equivalence, SameOutcomeAndEgoTrajectoryAsInProcess) {
   const auto reg = sim::MethodRegistry::load(kMethods);
   sim::SimulationResult local;
   const experiments::ScenarioResult expected =
-      experiments::evaluate_one(c.file, reg.spec(c.method), "", sim::perception_preset(c.perception), nullptr, &local);
+      experiments::evaluate_one(c.file, reg.spec(c.method), c.planner, sim::perception_preset(c.perception), nullptr, &local);
   ASSERT_NE(expected.outcome, "error") << expected.error;
   ASSERT_NE(expected.outcome, "skipped") << expected.error;
 
-  const LaunchResult r = launch(request(c.file, c.method, domain, c.perception));
+  const LaunchResult r = launch(request(c.file, c.method, domain, c.perception, c.planner));
   ASSERT_EQ(r.error, "") << describe(r);
   for (const auto& n : r.nodes) EXPECT_TRUE(n.exited && n.exit_code == 0) << describe(r);
   const auto& out = r.result.at("outcome");
@@ -106,12 +109,16 @@ const fs::path kGenerated = kRepo / "scenarios" / "default";
 const fs::path kShared = UAP_SHARED_SCENARIOS;
 
 INSTANTIATE_TEST_SUITE_P(
-    FiveScenarios, Equivalence,
+    SevenRuns, Equivalence,
     ::testing::Values(std::pair{Case{kGenerated / "ZAM_UAPTJunction-1_1_T-1.xml", "cv", "ideal"}, 171},
                       std::pair{Case{kGenerated / "ZAM_UAPHighway-10_1_T-1.xml", "cv", "noise_0.1"}, 172},
                       std::pair{Case{kGenerated / "ZAM_UAPIntersection-1_1_T-1.xml", "oracle", "ideal"}, 173},
                       std::pair{Case{kShared / "DEU_Ffb-1_1_T-1.xml", "cv", "ideal"}, 174},
-                      std::pair{Case{kShared / "ARG_Carcarana-4_5_T-1.xml", "cv", "occlusion"}, 175}),
+                      std::pair{Case{kShared / "ARG_Carcarana-4_5_T-1.xml", "cv", "occlusion"}, 175},
+                      // the comprehensive ensemble (network members in the prediction node) and the
+                      // refined planner (Ipopt in the planner node)
+                      std::pair{Case{kGenerated / "ZAM_UAPTJunction-1_1_T-1.xml", "sau_lau_eu_avgr", "ideal"}, 178},
+                      std::pair{Case{kGenerated / "ZAM_UAPHighway-10_1_T-1.xml", "cv", "ideal", "refined"}, 179}),
     [](const auto& p) { return "domain" + std::to_string(p.param.second); });
 
 /// The fault runs: the T-junction with "cv", one node killed by fault injection.

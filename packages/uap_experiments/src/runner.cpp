@@ -188,11 +188,37 @@ std::vector<std::vector<std::size_t>> experiment_groups(const ExperimentPlan& pl
   return groups;
 }
 
+namespace {
+
+/// What a killed run can leave in DIR: cell folders in the making (`*.partial`) and the temporary
+/// files of atomic writes (`.NAME.tmp-XXXXXX`). Removed before an unsharded run (shards may share
+/// DIR while running, so a shard leaves them to the run that owns them).
+void remove_leftovers(const fs::path& out, std::ostream& log) {
+  if (!fs::exists(out)) return;
+  std::vector<fs::path> stale;
+  for (auto it = fs::recursive_directory_iterator(out); it != fs::recursive_directory_iterator(); ++it) {
+    const std::string name = it->path().filename().string();
+    const bool partial = it->is_directory() && name.size() > 8 && name.ends_with(".partial");
+    const bool temporary = it->is_regular_file() && name.starts_with(".") && name.find(".tmp-") != std::string::npos;
+    if (partial || temporary) {
+      stale.push_back(it->path());
+      if (partial) it.disable_recursion_pending();
+    }
+  }
+  for (const fs::path& p : stale) {
+    log << "experiments: removing " << p.string() << " (left by an interrupted run)\n";
+    fs::remove_all(p);
+  }
+}
+
+}  // namespace
+
 ExperimentReport run_experiments(const ExperimentPlan& plan, const ExperimentOptions& o, std::ostream& log) {
   if (o.shard_count < 1 || o.shard_index < 1 || o.shard_index > o.shard_count) {
     throw std::invalid_argument("experiments: shard " + std::to_string(o.shard_index) + "/" +
                                 std::to_string(o.shard_count) + " is not i/n with 1 <= i <= n");
   }
+  if (o.shard_count == 1 && !o.tables_only) remove_leftovers(o.out, log);
   ExperimentReport report;
   std::map<std::string, std::vector<fs::path>> scenarios;
   std::map<std::string, bool> present;

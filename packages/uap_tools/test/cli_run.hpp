@@ -9,8 +9,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -41,6 +43,67 @@ inline std::string read_file(const std::filesystem::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// A CSV with the named columns removed from every row, the header included (quoted fields keep
+/// their commas).
+inline std::string without_csv_columns(const std::string& csv, const std::set<std::string>& drop) {
+  std::istringstream in(csv);
+  std::string line, out;
+  std::vector<bool> keep;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::string cur;
+    bool quoted = false;
+    for (const char c : line) {
+      if (c == '"') quoted = !quoted;
+      if (c == ',' && !quoted) {
+        f.push_back(cur);
+        cur.clear();
+      } else {
+        cur += c;
+      }
+    }
+    f.push_back(cur);
+    if (keep.empty()) {
+      for (const auto& name : f) keep.push_back(drop.count(name) == 0);
+    }
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (i >= keep.size() || keep[i]) out += f[i] + ",";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+/// The timing columns of results.csv and steps.csv (the only ones that may differ between runs).
+inline const std::set<std::string> kTimingColumns = {"plan_ms_mean", "plan_ms_max", "plan_ms"};
+
+/// A Markdown text with the column named `name` removed from every table (found by its header).
+inline std::string without_md_column(const std::string& md, const std::string& name) {
+  std::istringstream in(md);
+  std::string line, out;
+  int drop = -1;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] != '|') {
+      drop = -1;
+      out += line + "\n";
+      continue;
+    }
+    std::vector<std::string> cells;
+    std::size_t from = 1;
+    for (std::size_t bar; (bar = line.find('|', from)) != std::string::npos; from = bar + 1) {
+      cells.push_back(line.substr(from, bar - from));
+    }
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (cells[i] == " " + name + " ") drop = static_cast<int>(i);
+    }
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (static_cast<int>(i) != drop) out += "|" + cells[i];
+    }
+    out += "|\n";
+  }
+  return out;
 }
 
 /// A test suite whose tests share one dataset, made by `uap generate --out DIR/gen ARGS` before the first

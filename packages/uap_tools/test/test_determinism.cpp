@@ -15,72 +15,9 @@ namespace fs = std::filesystem;
 using uap::tools::testing::CliRun;
 using uap::tools::testing::read_file;
 using uap::tools::testing::run;
-
-/// A CSV with the named columns removed (every row, header included).
-std::string without_columns(const std::string& csv, const std::set<std::string>& drop) {
-  std::istringstream in(csv);
-  std::string line, out;
-  std::vector<bool> keep;
-  const auto split = [](const std::string& l) {
-    std::vector<std::string> f;
-    std::string cur;
-    bool quoted = false;
-    for (const char c : l) {
-      if (c == '"') quoted = !quoted;
-      if (c == ',' && !quoted) {
-        f.push_back(cur);
-        cur.clear();
-      } else {
-        cur += c;
-      }
-    }
-    f.push_back(cur);
-    return f;
-  };
-  bool header = true;
-  while (std::getline(in, line)) {
-    const std::vector<std::string> f = split(line);
-    if (header) {
-      for (const auto& name : f) keep.push_back(drop.count(name) == 0);
-      header = false;
-    }
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      if (i < keep.size() && !keep[i]) continue;
-      out += f[i] + ",";
-    }
-    out += "\n";
-  }
-  return out;
-}
-
-const std::set<std::string> kTiming = {"plan_ms_mean", "plan_ms_max", "plan_ms"};
-
-/// A Markdown text with the column named `name` removed from every table (found by its header).
-std::string without_md_column(const std::string& md, const std::string& name) {
-  std::istringstream in(md);
-  std::string line, out;
-  int drop = -1;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] != '|') {
-      drop = -1;
-      out += line + "\n";
-      continue;
-    }
-    std::vector<std::string> cells;
-    std::size_t from = 1;
-    for (std::size_t bar; (bar = line.find('|', from)) != std::string::npos; from = bar + 1) {
-      cells.push_back(line.substr(from, bar - from));
-    }
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      if (cells[i] == " " + name + " ") drop = static_cast<int>(i);
-    }
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      if (static_cast<int>(i) != drop) out += "|" + cells[i];
-    }
-    out += "|\n";
-  }
-  return out;
-}
+using uap::tools::testing::without_csv_columns;
+using uap::tools::testing::without_md_column;
+const auto& kTiming = uap::tools::testing::kTimingColumns;
 
 /// Every regular file below `dir` by its path relative to it, with its content.
 std::vector<std::pair<std::string, std::string>> files_below(const fs::path& dir) {
@@ -121,8 +58,9 @@ void expect_same_evaluation(const fs::path& root, const std::string& scenarios, 
   const std::string ra = read_file(two / "results.csv"), rb = read_file(one / "results.csv");
   ASSERT_FALSE(ra.empty());
   EXPECT_NE(ra, rb) << "the timing columns were expected to differ (the comparison would prove nothing)";
-  EXPECT_EQ(without_columns(ra, kTiming), without_columns(rb, kTiming));
-  EXPECT_EQ(without_columns(read_file(two / "steps.csv"), kTiming), without_columns(read_file(one / "steps.csv"), kTiming));
+  EXPECT_EQ(without_csv_columns(ra, kTiming), without_csv_columns(rb, kTiming));
+  EXPECT_EQ(without_csv_columns(read_file(two / "steps.csv"), kTiming),
+            without_csv_columns(read_file(one / "steps.csv"), kTiming));
 }
 
 TEST_F(Determinism, EvaluateOnGeneratedScenariosIsTheSameWithOneAndTwoWorkers) {
@@ -175,8 +113,8 @@ TEST_F(Determinism, ExperimentsQuickWritesTheSameTablesWithOneAndTwoWorkers) {
   EXPECT_EQ(without_md_column(ta, "plan ms"), without_md_column(read_file(one / "tables-quick" / "t.md"), "plan ms"));
   EXPECT_EQ(without_md_column(ta, "plan ms").find("| plan ms |"), std::string::npos);
   for (const char* cell : {"cells-quick/gen/ideal/sampling/cv", "cells-quick/gen/ideal/refined/oracle"}) {
-    EXPECT_EQ(without_columns(read_file(two / cell / "results.csv"), kTiming),
-              without_columns(read_file(one / cell / "results.csv"), kTiming))
+    EXPECT_EQ(without_csv_columns(read_file(two / cell / "results.csv"), kTiming),
+              without_csv_columns(read_file(one / cell / "results.csv"), kTiming))
         << cell;
   }
 }
