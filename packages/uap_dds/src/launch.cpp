@@ -170,6 +170,7 @@ LaunchResult launch(const LaunchRequest& req) {
                                      format_seconds(o.timeouts.prediction_deadline_s)});
   if (req.kill_prediction_at_cycle >= 0) pred_args.insert(pred_args.end(), {"--fault-kill-at-cycle", std::to_string(req.kill_prediction_at_cycle)});
   if (req.kill_planner_at_cycle >= 0) plan_args.insert(plan_args.end(), {"--fault-kill-at-cycle", std::to_string(req.kill_planner_at_cycle)});
+  if (req.kill_sim_at_cycle >= 0) sim_args.insert(sim_args.end(), {"--fault-kill-at-cycle", std::to_string(req.kill_sim_at_cycle)});
 
   const auto t0 = Clock::now();
   const std::vector<std::pair<NodeRole, const std::vector<std::string>*>> plan = {

@@ -70,6 +70,7 @@ int node_main(NodeRole role, int argc, char** argv) {
   if (role == NodeRole::sim) {
     app.add_option("--trajectory-deadline", traj, "seconds to wait for a cycle's trajectory");
     app.add_option("--result", result, "write the run (JSON) to this file instead of stdout");
+    app.add_option("--fault-kill-at-cycle", o.fault_kill_at_cycle, "tests: SIGKILL this node before that cycle's observation");
   } else {
     app.add_option("--idle-timeout", idle, "seconds to wait for the next observation");
     app.add_option("--fault-kill-at-cycle", o.fault_kill_at_cycle, "tests: SIGKILL this node on that cycle's observation");

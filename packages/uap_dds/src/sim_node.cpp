@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <memory>
 
@@ -78,6 +79,10 @@ class RemotePlanner final : public StandIn<core::TrajectoryPlanner> {
     CycleInput in = std::move(link_.pending);
     link_.has_pending = false;
     in.cycle = link_.cycle++;
+    if (link_.options->fault_kill_at_cycle >= 0 && in.cycle >= link_.options->fault_kill_at_cycle) {
+      std::cerr << kMe << ": fault injection: SIGKILL at cycle " << in.cycle << "\n";
+      std::raise(SIGKILL);
+    }
     in.step = static_cast<int>(std::lround(in.t0_s / in.dt_s));
     in.ego = ctx.ego;
     uap_msgs::Observation msg = to_msg(in);

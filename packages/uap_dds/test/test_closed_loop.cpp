@@ -1,6 +1,7 @@
 // The DDS closed loop (three real processes over Fast DDS) against the in-process loop, and the
 // faults: a killed prediction node (the planner goes on with aged predictions), a killed planner
-// (the simulator brakes), missing peers and bad input (clear errors, bounded waits).
+// (the simulator brakes), a killed simulator (no hang, no leftovers), missing peers and bad input
+// (clear errors, bounded waits).
 #include "clean_shared_memory.hpp"
 #include "uap_dds/launch.hpp"
 #include "uap_dds/nodes.hpp"
@@ -178,6 +179,24 @@ TEST_F(Faults, KilledPlannerMeansEmergencyBrakingAndACleanExit) {
   const auto& last = run_.result.at("driven").back();
   EXPECT_DOUBLE_EQ(last[4].get<double>(), 0.0);
   EXPECT_NE(run_.result.at("outcome").at("outcome").get<std::string>(), "success");
+}
+
+TEST_F(Faults, KilledSimulatorEndsTheRunWithoutAHangOrLeftovers) {
+  LaunchRequest req = request(kGenerated / "ZAM_UAPTJunction-1_1_T-1.xml", "cv", 180);
+  req.kill_sim_at_cycle = 8;
+  const auto t0 = std::chrono::steady_clock::now();
+  const LaunchResult r = launch(req);
+  ASSERT_EQ(r.nodes.size(), 3U);
+  EXPECT_EQ(r.nodes[static_cast<std::size_t>(NodeRole::sim)].signal, SIGKILL) << describe(r);
+  // The fault is recorded (no result from a simulator that died), the other two nodes are gone
+  // within the launcher's grace (on their own or stopped), and the domain is clean.
+  EXPECT_NE(r.error.find("wrote no result"), std::string::npos) << describe(r);
+  for (const NodeRole role : {NodeRole::prediction, NodeRole::planner}) {
+    const NodeRun& n = r.nodes[static_cast<std::size_t>(role)];
+    EXPECT_TRUE(n.exited || n.stopped_by_launcher) << describe(r);
+  }
+  EXPECT_TRUE(domain_port_files(180).empty()) << "shared-memory leftovers of domain 180";
+  EXPECT_LT(seconds_since(t0), 40.0);
 }
 
 TEST_F(Faults, SimulatorWithoutPeersGivesUpWithAMessage) {

@@ -19,6 +19,7 @@ struct LaunchRequest {
   std::filesystem::path timeouts_file;  ///< handed to every node as --config ("" = none)
   int kill_prediction_at_cycle = -1;  ///< fault injection (tests): SIGKILL the prediction node at that cycle
   int kill_planner_at_cycle = -1;     ///< fault injection (tests): SIGKILL the planner node at that cycle
+  int kill_sim_at_cycle = -1;         ///< fault injection (tests): SIGKILL the simulator node before that cycle
   bool verbose = false;               ///< nodes log every cycle
   bool clean_shm = true;              ///< run `fastdds shm clean` after the run
 };
