@@ -106,6 +106,28 @@ inline std::string without_md_column(const std::string& md, const std::string& n
   return out;
 }
 
+/// Writes a small experiment plan to `plan`: one suite of the scenarios in `scenarios` (its first
+/// `quick_count` with --quick), one table `t` with the rows CV (cv) and Oracle (oracle), both
+/// planners, the given perception presets (a YAML list).
+inline void write_small_plan(const std::filesystem::path& plan, const std::filesystem::path& scenarios,
+                             int quick_count, const std::string& perceptions = "[ideal]") {
+  const std::filesystem::path methods = std::filesystem::path(UAP_REPO_ROOT) / "scenarios/experiments/methods.yaml";
+  std::ofstream out(plan);
+  out << "experiments:\n"
+      << "  methods_file: " << methods.string() << "\n"
+      << "  bootstrap_samples: 200\n"
+      << "  suites:\n"
+      << "    gen: {scenarios: " << scenarios.string() << ", quick_count: " << quick_count << "}\n"
+      << "  tables:\n"
+      << "    - name: t\n"
+      << "      suites: [gen]\n"
+      << "      planners: [sampling, refined]\n"
+      << "      perceptions: " << perceptions << "\n"
+      << "      rows:\n"
+      << "        - {label: CV, method: cv}\n"
+      << "        - {label: Oracle, method: oracle}\n";
+}
+
 /// A test suite whose tests share one dataset, made by `uap generate --out DIR/gen ARGS` before the first
 /// test; DIR is a fresh temporary folder STEM_<pid>, removed after the last test. The suite class derives
 /// from GeneratedDataset<itself> and declares STEM and ARGS as public `static constexpr const char* kStem,

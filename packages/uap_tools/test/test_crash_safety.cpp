@@ -42,24 +42,9 @@ pid_t start(const std::string& args) {
 }
 
 TEST_F(CrashSafety, ExperimentsKilledMidRunResumeToTheTablesOfAnUninterruptedRun) {
+  // Two groups (one per perception preset), the second one slow enough to be killed in.
   const fs::path plan = *dir_ / "plan.yaml";
-  {
-    // Two groups (one per perception preset), the second one slow enough to be killed in.
-    std::ofstream out(plan);
-    out << "experiments:\n"
-        << "  methods_file: " << (fs::path(UAP_REPO_ROOT) / "scenarios/experiments/methods.yaml").string() << "\n"
-        << "  bootstrap_samples: 200\n"
-        << "  suites:\n"
-        << "    gen: {scenarios: " << gen().string() << ", quick_count: 8}\n"
-        << "  tables:\n"
-        << "    - name: t\n"
-        << "      suites: [gen]\n"
-        << "      planners: [sampling, refined]\n"
-        << "      perceptions: [ideal, noise_0.1]\n"
-        << "      rows:\n"
-        << "        - {label: CV, method: cv}\n"
-        << "        - {label: Oracle, method: oracle}\n";
-  }
+  uap::tools::testing::write_small_plan(plan, gen(), 8, "[ideal, noise_0.1]");
   const fs::path killed = *dir_ / "killed", straight = *dir_ / "straight";
   const std::string args = "experiments " + plan.string() + " --quick --quiet --jobs 2 --out ";
 

@@ -86,21 +86,7 @@ TEST_F(Determinism, EvaluateOnRealScenariosIsTheSameWithOneAndTwoWorkers) {
 
 TEST_F(Determinism, ExperimentsQuickWritesTheSameTablesWithOneAndTwoWorkers) {
   const fs::path plan = *dir_ / "plan.yaml";
-  {
-    std::ofstream out(plan);
-    out << "experiments:\n"
-        << "  methods_file: " << (fs::path(UAP_REPO_ROOT) / "scenarios/experiments/methods.yaml").string() << "\n"
-        << "  bootstrap_samples: 200\n"
-        << "  suites:\n"
-        << "    gen: {scenarios: " << gen().string() << ", quick_count: 4}\n"
-        << "  tables:\n"
-        << "    - name: t\n"
-        << "      suites: [gen]\n"
-        << "      planners: [sampling, refined]\n"
-        << "      rows:\n"
-        << "        - {label: CV, method: cv}\n"
-        << "        - {label: Oracle, method: oracle}\n";
-  }
+  uap::tools::testing::write_small_plan(plan, gen(), 4);
   const fs::path two = *dir_ / "exp_two", one = *dir_ / "exp_one";
   const CliRun a = run("experiments " + plan.string() + " --quick --quiet --jobs 2 --out " + two.string(), false);
   ASSERT_EQ(a.status, 0) << a.out;
