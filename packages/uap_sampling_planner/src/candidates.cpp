@@ -352,8 +352,9 @@ void CandidateGenerator::generate(const core::ReferencePath& reference, const Fr
                                              config_.cost.goal_lateral_lead_s * std::max(start.s_dot, 0.0));
   }
   if (config_.sampling.goal_lateral_target) {
-    lateral_[static_cast<std::size_t>(config_.sampling.lateral_offsets)] = std::clamp(goal.has_position ? goal.d_m : 0.0, config_.sampling.lateral_min_m - 3.5,
-                                 config_.sampling.lateral_max_m + 3.5);
+    lateral_[static_cast<std::size_t>(config_.sampling.lateral_offsets)] =
+        std::clamp(goal.has_position ? goal.d_m : 0.0, config_.sampling.lateral_min_m - 3.5,
+                   config_.sampling.lateral_max_m + 3.5);
   }
   const std::size_t total = static_cast<std::size_t>(config_.primary_count() + config_.emergency_count());
   candidates.resize(total);

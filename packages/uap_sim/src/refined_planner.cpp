@@ -58,19 +58,14 @@ bool overlaps_prediction(const core::Trajectory& trajectory, const core::Predict
   for (const core::ObstaclePrediction& o : predictions.obstacles) {
     for (int m = 0; m < o.members(); ++m) {
       for (int j = 0; j < o.modes(); ++j) {
-        double heading = o.initial_heading();
-        core::Vec2 previous = o.at(m, j, 0).mean;
         for (int t = 0; t < o.steps(); ++t) {
           const core::Vec2& mu = o.at(m, j, t).mean;
-          const core::Vec2 step = t > 0 ? core::Vec2(mu - previous) : core::Vec2::Zero();
-          if (step.norm() > 0.05) heading = std::atan2(step.y(), step.x());
-          previous = mu;
           // prediction step t is at t0 + (t + 1) dt
           const double t_s = predictions.t0_s + (t + 1) * predictions.dt_s;
           const auto k = static_cast<std::size_t>(std::lround((t_s - st.front().t_s) / predictions.dt_s));
           if (k < 1 || k >= st.size() || std::abs(st[k].t_s - t_s) > 1e-6) continue;
           const core::BoxFrame ego = core::BoxFrame::of(core::footprint(st[k], ego_length_m, ego_width_m), margin_m);
-          const core::BoxFrame obstacle = core::BoxFrame::of(core::OrientedBox{mu, heading, o.length_m(), o.width_m()});
+          const core::BoxFrame obstacle = core::BoxFrame::of(core::OrientedBox{mu, o.heading(m, j, t), o.length_m(), o.width_m()});
           if (core::boxes_overlap(ego, obstacle)) return true;
         }
       }

@@ -25,7 +25,7 @@ namespace uap::sim {
 
 /// Does the ego's footprint, grown by `margin_m` on every side, overlap an obstacle's box at some
 /// predicted mean (any member and mode) at a state of the trajectory? The obstacle's heading is
-/// that of its mean's displacement (the initial heading while the mean does not move).
+/// ObstaclePrediction::heading (its mean's motion).
 [[nodiscard]] bool overlaps_prediction(const core::Trajectory& trajectory, const core::PredictionSet& predictions,
                                        double ego_length_m, double ego_width_m, double margin_m);
 
