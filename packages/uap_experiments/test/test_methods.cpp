@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -249,6 +250,50 @@ TEST(Methods, TheRefinedPlannerKeepsItsOwnEscapeOnTheRealOvertaking) {
   const auto refined = experiments::evaluate_one(file, reg.spec("oracle"), "refined", sim::perception_preset("ideal"));
   ASSERT_EQ(sampled.outcome, "success") << sampled.failure_cause;
   EXPECT_EQ(refined.outcome, "success") << refined.failure_cause << " at step " << refined.outcome_step;
+}
+
+// Session 13: the DEU_test_* files put the ego's centre on the map's first edge. They were
+// skipped ("the initial footprint leaves the drivable area"); the entered lanelet now has an apron
+// behind its entry edge (scenario::drivable_area with the start footprint).
+TEST(Methods, AStartOnTheMapsFirstEdgeIsPlannedNotSkipped) {
+  const fs::path file = fs::path(UAP_REPO_ROOT) / "../shared/scenarios/commonroad/DEU_test_safe_distance.xml";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " (../shared) is not here";
+  const auto reg = sim::MethodRegistry::load(methods_file());
+  const auto r = experiments::evaluate_one(file, reg.spec("cv"), "sampling", sim::perception_preset("ideal"));
+  EXPECT_EQ(r.outcome, "success") << r.error << r.failure_cause;
+}
+
+// ZAM_Zip-2_1_T-1's planning problem has no goal state at all: skipped with that reason (it was a
+// timeout no planner could avoid).
+TEST(Methods, AProblemWithoutAGoalStateIsSkippedWithTheReason) {
+  const fs::path file = fs::path(UAP_REPO_ROOT) / "../shared/scenarios/commonroad/ZAM_Zip-2_1_T-1.xml";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " (../shared) is not here";
+  const auto reg = sim::MethodRegistry::load(methods_file());
+  const auto r = experiments::evaluate_one(file, reg.spec("cv"), "sampling", sim::perception_preset("ideal"));
+  EXPECT_EQ(r.outcome, "skipped");
+  EXPECT_NE(r.error.find("planning problem 35: no goal state"), std::string::npos) << r.error;
+}
+
+// Session 13: DEU_Test-1_1_T-1 has a parked car 33 m ahead of an ego at 20 m/s and the goal lanelet
+// beyond it in the window 3.5-4 s. Every lateral row reached its offset only at the 3 s horizon, so
+// no candidate at speed cleared the car and the ego braked to 8 m/s (timeout). The short lateral
+// rows (goal_directed: 8 rows at 1.5 s) swerve in time.
+TEST(Methods, AParkedCarAheadIsPassedAtSpeedWithTheShortLateralRows) {
+  const fs::path file = fs::path(UAP_REPO_ROOT) / "../shared/scenarios/commonroad/DEU_Test-1_1_T-1.xml";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " (../shared) is not here";
+  const auto reg = sim::MethodRegistry::load(methods_file());
+  const auto with_rows = experiments::evaluate_one(file, reg.spec("oracle"), "sampling", sim::perception_preset("ideal"));
+  EXPECT_EQ(with_rows.outcome, "success") << with_rows.failure_cause;
+
+  const fs::path dir = fs::temp_directory_path() / ("uap_short_rows_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "no_short_rows.yaml")
+      << "sampling_planner:\n  preset: goal_directed\n  sampling:\n    short_lateral_offsets: 0\n";
+  sim::MethodSpec without = reg.spec("oracle");
+  without.params["planner_config"] = (dir / "no_short_rows.yaml").string();
+  const auto without_rows = experiments::evaluate_one(file, without, "sampling", sim::perception_preset("ideal"));
+  fs::remove_all(dir);
+  EXPECT_NE(without_rows.outcome, "success") << "the scene no longer needs the short rows";
 }
 
 namespace {

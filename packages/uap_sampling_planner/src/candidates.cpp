@@ -112,7 +112,14 @@ CandidateGenerator::CandidateGenerator(const SamplingPlannerConfig& config)
     lateral_.push_back(n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1));
   }
   if (config_.sampling.goal_lateral_target) lateral_.push_back(0.0);  // set per cycle
+  heading_row_ = lateral_.size();
   if (config_.sampling.goal_heading_target) lateral_.push_back(0.0);  // set per cycle and profile
+  lateral_time_.assign(lateral_.size(), std::numeric_limits<double>::quiet_NaN());
+  const int m = config_.sampling.short_lateral_offsets;
+  for (int i = 0; i < m; ++i) {
+    lateral_.push_back(m == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(m - 1));
+    lateral_time_.push_back(config_.sampling.short_lateral_time_s);
+  }
   velocities_.reserve(static_cast<std::size_t>(config_.sampling.velocity_samples + 1));
   profiles_.reserve(static_cast<std::size_t>(config_.longitudinal_count()));
   lon_.resize(static_cast<std::size_t>(steps_ + 1));
@@ -248,7 +255,15 @@ void CandidateGenerator::lateral(const FrenetStart& start, const core::State& eg
   double lateral_length = lateral_over_s ? lon_.back().s - start.s : 0.0;
   double lateral_time = config_.sampling.horizon_s;
   double end_slope = 0.0;  // d' (over s) or d_dot (over t) at the end
-  if (std::isfinite(end.s_end_m)) {
+  if (std::isfinite(end.time_s)) {
+    // A short row: over t it ends at time_s; over s, at the distance travelled by then.
+    const int k = std::clamp(static_cast<int>(std::lround(end.time_s / dt)), 1, steps_);
+    if (lateral_over_s) {
+      lateral_length = lon_[static_cast<std::size_t>(k)].s - start.s;
+    } else {
+      lateral_time = end.time_s;
+    }
+  } else if (std::isfinite(end.s_end_m)) {
     // Ends at s_end with the heading offset: tan(offset) = d' / (1 - kappa d) there.
     int k = 1;
     while (k <= steps_ && lon_[static_cast<std::size_t>(k)].s < end.s_end_m) ++k;
@@ -382,7 +397,8 @@ void CandidateGenerator::generate(const core::ReferencePath& reference, const Fr
       candidates[c].emergency = false;
       LateralEnd end;
       end.d_m = lateral_[i];
-      if (goal_heading && i + 1 == lateral_.size()) {
+      end.time_s = lateral_time_[i];
+      if (goal_heading && i == heading_row_) {
         end = goal_heading_end(goal);
         lateral_[i] = end.d_m;
       }

@@ -29,6 +29,8 @@ void visit_fields(Config& c, F&& f) {
   f("sampling", "position_targets", c.sampling.position_targets);
   f("sampling", "goal_lateral_target", c.sampling.goal_lateral_target);
   f("sampling", "goal_heading_target", c.sampling.goal_heading_target);
+  f("sampling", "short_lateral_offsets", c.sampling.short_lateral_offsets);
+  f("sampling", "short_lateral_time_s", c.sampling.short_lateral_time_s);
   f("emergency", "enabled", c.emergency.enabled);
   f("emergency", "lateral_targets", c.emergency.lateral_targets);
   f("emergency", "lateral_step_m", c.emergency.lateral_step_m);
@@ -115,7 +117,8 @@ int SamplingPlannerConfig::horizon_steps() const {
   return static_cast<int>(std::lround(sampling.horizon_s / sampling.dt_s));
 }
 int SamplingPlannerConfig::lateral_count() const {
-  return sampling.lateral_offsets + (sampling.goal_lateral_target ? 1 : 0) + (sampling.goal_heading_target ? 1 : 0);
+  return sampling.lateral_offsets + (sampling.goal_lateral_target ? 1 : 0) + (sampling.goal_heading_target ? 1 : 0) +
+         sampling.short_lateral_offsets;
 }
 int SamplingPlannerConfig::longitudinal_count() const {
   return sampling.velocity_samples + (sampling.include_current_speed ? 1 : 0) + sampling.short_velocity_samples +
@@ -132,6 +135,7 @@ SamplingPlannerConfig sampling_planner_preset(std::string_view name) {
     c.sampling.position_targets = 3;
     c.sampling.goal_lateral_target = true;
     c.sampling.goal_heading_target = true;
+    c.sampling.short_lateral_offsets = 8;
     c.cost.desired_speed = DesiredSpeedModel::arrive_in_window;
     return c;
   }
@@ -189,6 +193,10 @@ void SamplingPlannerConfig::validate() const {
   }
   if (c.sampling.short_velocity_samples < 0)
     fail("sampling.short_velocity_samples", c.sampling.short_velocity_samples, "must be >= 0");
+  if (c.sampling.short_lateral_offsets < 0)
+    fail("sampling.short_lateral_offsets", c.sampling.short_lateral_offsets, "must be >= 0");
+  if (!(c.sampling.short_lateral_time_s >= c.sampling.dt_s && c.sampling.short_lateral_time_s <= c.sampling.horizon_s))
+    fail("sampling.short_lateral_time_s", c.sampling.short_lateral_time_s, "must be in [dt_s, horizon_s]");
   if (c.sampling.position_targets < 0) fail("sampling.position_targets", c.sampling.position_targets, "must be >= 0");
   if (!(c.sampling.short_end_time_s >= c.sampling.dt_s))
     fail("sampling.short_end_time_s", c.sampling.short_end_time_s, "must be >= dt_s");

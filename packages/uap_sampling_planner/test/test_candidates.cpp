@@ -133,6 +133,35 @@ TEST(Candidates, PrimaryEndAtTheirOffsetAndVelocity) {
   }
 }
 
+TEST(Candidates, ShortLateralRowsReachTheirOffsetAtTheirTimeAndHoldIt) {
+  const auto ref = testing::straight_path();
+  SamplingPlannerConfig cfg;
+  cfg.sampling.short_lateral_offsets = 8;
+  cfg.sampling.short_lateral_time_s = 1.5;
+  const Generated g = generate(ref, ego_at(10.0, 0.0, 0.0, 12.0), cfg);
+  ASSERT_EQ(g.candidates.size(), static_cast<std::size_t>((15 + 8) * 15 + 16));
+  const std::size_t nv = 15;
+  int short_rows = 0;
+  for (std::size_t i = 15 * nv; i < 23 * nv; ++i) {
+    const auto& states = g.candidates[i].trajectory.states;
+    const double d = g.info[i].lateral_target_m;
+    // At 0.8 s the quintic (rest to rest) is at 10x^3 - 15x^4 + 6x^5 of its offset, x = 0.8 / 1.5;
+    // from 1.5 s (step 15) on it holds the offset parallel to the path.
+    EXPECT_NEAR(states[8].y, d * (10 * std::pow(0.8 / 1.5, 3) - 15 * std::pow(0.8 / 1.5, 4) + 6 * std::pow(0.8 / 1.5, 5)), 1e-6);
+    for (std::size_t k = 15; k < states.size(); ++k) {
+      EXPECT_NEAR(states[k].y, d, 1e-6) << "candidate " << i << " step " << k;
+      EXPECT_NEAR(states[k].yaw, 0.0, 1e-6);
+    }
+    short_rows += std::abs(d) > 1.0 ? 1 : 0;
+  }
+  EXPECT_GT(short_rows, 0);
+  // The normal rows are as without the short ones: still at 3 s.
+  const Generated plain = generate(ref, ego_at(10.0, 0.0, 0.0, 12.0));
+  for (std::size_t i = 0; i < 15 * nv; ++i) {
+    EXPECT_NEAR(g.candidates[i].trajectory.states[15].y, plain.candidates[i].trajectory.states[15].y, 1e-12);
+  }
+}
+
 TEST(Candidates, FrenetToCartesianIsContinuous) {
   const auto ref = testing::circle_path(40.0, std::numbers::pi);
   const core::State ego = ego_at(40.0, 0.0, std::numbers::pi / 2, 10.0);
@@ -255,7 +284,9 @@ TEST(Candidates, EmergencyBrakingStaysFeasibleOffCentreOnACurve) {
     if (info[i].kind != CandidateKind::emergency_brake) continue;
     ++braking;
     feasible += info[i].rejection == Rejection::none ? 1 : 0;
-    if (std::abs(info[i].lateral_target_m - d0) < 1e-9) EXPECT_EQ(info[i].rejection, Rejection::none) << "brake in lane";
+    if (std::abs(info[i].lateral_target_m - d0) < 1e-9) {
+      EXPECT_EQ(info[i].rejection, Rejection::none) << "brake in lane";
+    }
   }
   EXPECT_EQ(braking, 8);
   EXPECT_GE(feasible, 3);

@@ -684,7 +684,8 @@ class Reader {
         for (const pugi::xml_node& s : c.children("state")) pp.goals.push_back(goal(s));
       }
     }
-    // A problem without goal states occurs in a real file (ZAM_Zip-2_1_T-1): kept, never reached.
+    // A problem without goal states occurs in a real file (ZAM_Zip-2_1_T-1): kept here, skipped by
+    // the closed loop (nothing defines its success).
     if (!problem_ids_.insert(pp.id).second) fail(el, "duplicate planningProblem id");
     sc_.planning_problems.push_back(std::move(pp));
   }

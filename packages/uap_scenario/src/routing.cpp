@@ -380,14 +380,26 @@ void lengthened(std::vector<Vec2>& bound, bool at_end, double length) {
 
 }  // namespace
 
-core::DrivableArea drivable_area(const Scenario& scenario) {
+core::DrivableArea drivable_area(const Scenario& scenario, const core::OrientedBox* start) {
   std::vector<core::Polygon2> polys;
   polys.reserve(scenario.lanelets.size());
   const double e = kLaneletSeamTolerance_m;
+  const core::Polygon2 start_polygon = start != nullptr ? start->polygon() : core::Polygon2{};
   for (const auto& [id, l] : scenario.lanelets) {
     if (l.left_bound.size() < 2 || l.right_bound.size() < 2) {
       polys.push_back(core::lanelet_polygon(l.left_bound, l.right_bound));  // throws, naming the problem
       continue;
+    }
+    if (start != nullptr && l.predecessors.empty()) {
+      // The apron: the entry edge extruded backwards along the bounds' first directions.
+      std::vector<Vec2> left{l.left_bound[1], l.left_bound[0]}, right{l.right_bound[1], l.right_bound[0]};
+      lengthened(left, true, start->length);
+      lengthened(right, true, start->length);
+      const std::vector<Vec2> apron_left{left[1], l.left_bound[0]}, apron_right{right[1], l.right_bound[0]};
+      if (apron_left[0] != apron_left[1] && apron_right[0] != apron_right[1]) {
+        core::Polygon2 apron = core::lanelet_polygon(apron_left, apron_right);
+        if (core::polygons_intersect(apron, start_polygon)) polys.push_back(std::move(apron));
+      }
     }
     std::vector<Vec2> left = l.adjacent_left ? shifted(l.left_bound, e) : l.left_bound;
     std::vector<Vec2> right = l.adjacent_right ? shifted(l.right_bound, -e) : l.right_bound;

@@ -285,5 +285,28 @@ TEST(Routing, DrivableAreaClosesSeamsBetweenConnectedLanelets) {
   EXPECT_FALSE(unconnected.contains(across_the_joint));
 }
 
+
+// A start straddling the map's first edge (the DEU_test_* files put the ego's centre on it): the
+// lanelet it enters gets an apron behind its entry edge, the other entries and every other edge
+// stay where the map puts them.
+TEST(Routing, AStartOnTheMapsEntryEdgeGetsAnApronBehindIt) {
+  const Scenario sc = two_lanes();
+  const core::OrientedBox start{Vec2(0.0, 1.75), 0.0, 4.5, 1.8};
+  const core::OrientedBox beside{Vec2(0.0, kLane + 1.75), 0.0, 4.5, 1.8};  // the other lane's entry
+  const core::OrientedBox far_behind{Vec2(-6.0, 1.75), 0.0, 4.5, 1.8};   // beyond the apron
+  const core::OrientedBox off_the_side{Vec2(0.0, -0.5), 0.0, 4.5, 1.8};  // 1.4 m over the right edge
+  const core::DrivableArea plain = drivable_area(sc);
+  EXPECT_FALSE(plain.contains(start));
+  const core::DrivableArea with_start = drivable_area(sc, &start);
+  EXPECT_TRUE(with_start.contains(start));
+  EXPECT_FALSE(with_start.contains(beside));
+  EXPECT_FALSE(with_start.contains(far_behind));
+  EXPECT_FALSE(with_start.contains(off_the_side));
+  EXPECT_NEAR(with_start.area(), plain.area() + 4.5 * kLane, 1e-6);
+  // A start inside the map adds nothing.
+  const core::OrientedBox inside{Vec2(25.0, 1.75), 0.0, 4.5, 1.8};
+  EXPECT_NEAR(drivable_area(sc, &inside).area(), plain.area(), 1e-9);
+}
+
 }  // namespace
 }  // namespace uap::scenario

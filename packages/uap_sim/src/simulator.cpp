@@ -85,12 +85,22 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& sc, int planning_problem_id, Si
     throw std::invalid_argument("scenario " + sc.benchmark_id + ": no planning problem " +
                                 std::to_string(planning_problem_id));
   }
-  fx_->drivable = scenario::drivable_area(sc);
+  {
+    const core::State s0 = initial_ego_state(sc, *problem_);
+    const core::OrientedBox start = core::footprint(s0, config_.vehicle.length_m, config_.vehicle.width_m);
+    fx_->drivable = scenario::drivable_area(sc, &start);
+  }
   // Goal and route errors are kept with their message (the evaluation skips with it).
-  try {
-    fx_->goal = scenario::planning_goal(sc, *problem_);
-  } catch (const std::exception& e) {
-    fx_->setup_error = std::string("goal: ") + e.what();
+  if (problem_->goals.empty()) {
+    // The format requires at least one goal state; without one, no outcome means success.
+    fx_->setup_error = "no goal state (CommonRoad requires at least one): nothing defines success";
+  }
+  if (fx_->setup_error.empty()) {
+    try {
+      fx_->goal = scenario::planning_goal(sc, *problem_);
+    } catch (const std::exception& e) {
+      fx_->setup_error = std::string("goal: ") + e.what();
+    }
   }
   if (fx_->setup_error.empty()) {
     const std::optional<scenario::Route> route = scenario::find_route(sc, *problem_);

@@ -131,6 +131,7 @@ class CandidateGenerator {
     double d_m = 0.0;
     double heading_offset_rad = 0.0;
     double s_end_m = std::numeric_limits<double>::quiet_NaN();
+    double time_s = std::numeric_limits<double>::quiet_NaN();  ///< end time of a short row (NaN: as above)
   };
   /// The goal heading row's end for the current lon_ / frames_ (see goal_heading_target).
   [[nodiscard]] LateralEnd goal_heading_end(const GoalTarget& goal) const;
@@ -146,6 +147,8 @@ class CandidateGenerator {
   double goal_lead_s_ = std::numeric_limits<double>::infinity();  // s from which goal_d_ applies
   int steps_ = 0;
   std::vector<double> lateral_;
+  std::vector<double> lateral_time_;  // per lateral row: its end time (NaN: the horizon)
+  std::size_t heading_row_ = 0;       // index of the goal heading row in lateral_ (with goal_heading_target)
   std::vector<double> velocities_;  // scratch of end_velocities
   std::vector<Profile> profiles_;
   std::vector<LonState> lon_;  // scratch: one longitudinal profile, steps + 1 entries

@@ -28,6 +28,11 @@ struct SamplingConfig {
   int position_targets = 0;          ///< quintic s(t) to points inside the goal area with the goal's speed (0 = stop while the window has not opened)
   bool goal_lateral_target = false;  ///< one more lateral end offset: the goal's (0 when none)
   bool goal_heading_target = false;  ///< one more lateral row: the goal's offset with an end heading inside its orientation interval, at the goal
+  /// Lateral rows that reach their offset at short_lateral_time_s (then hold it), evenly spaced in
+  /// [lateral_min_m, lateral_max_m]: a swerve or lane change faster than the horizon allows
+  /// (Frenetix samples 8 durations 1.1-3.0 s; one short one is the 2-core compromise).
+  int short_lateral_offsets = 0;
+  double short_lateral_time_s = 1.5;  ///< [s]
 };
 
 struct EmergencyConfig {
@@ -109,7 +114,7 @@ struct SamplingPlannerConfig {
   OutputConfig output;
 
   [[nodiscard]] int horizon_steps() const;     ///< round(horizon_s / dt_s)
-  [[nodiscard]] int lateral_count() const;     ///< lateral_offsets (+ 1 with goal_lateral_target, + 1 with goal_heading_target)
+  [[nodiscard]] int lateral_count() const;     ///< lateral_offsets (+ 1 with goal_lateral_target, + 1 with goal_heading_target) + short_lateral_offsets
   [[nodiscard]] int longitudinal_count() const;  ///< velocity_samples + current + short_velocity_samples + position_targets
   [[nodiscard]] int primary_count() const;     ///< lateral_count x longitudinal_count
   [[nodiscard]] int emergency_count() const;   ///< 2 x lateral_targets when enabled

@@ -64,6 +64,12 @@ inline constexpr double kLaneletSeamTolerance_m = 0.1;
 /// "leaves the road" through. So each lanelet is widened by kLaneletSeamTolerance_m on a side that
 /// has an adjacent lanelet, and lengthened by it at an end that has a predecessor / successor:
 /// seams narrower than twice that close, the road's outer edges stay where the map puts them.
-[[nodiscard]] core::DrivableArea drivable_area(const Scenario& scenario);
+///
+/// `start` (optional): the ego's initial footprint. A lanelet that has no predecessor and whose
+/// entry edge that footprint crosses gets an apron behind the edge, as long as the footprint: the
+/// map's open entry is where traffic comes from, not a wall. Recordings place vehicles straddling
+/// it (the `DEU_test_*` files put the ego's centre on the map's first edge); without the apron
+/// every trajectory from such a start "leaves the road" until the rear has crossed the edge.
+[[nodiscard]] core::DrivableArea drivable_area(const Scenario& scenario, const core::OrientedBox* start = nullptr);
 
 }  // namespace uap::scenario
