@@ -481,4 +481,36 @@ CellFigures cell_figures(const std::vector<ScenarioResult>& all, int samples, st
   return f;
 }
 
+double mcnemar_exact_p(int only_a, int only_b) {
+  if (only_a < 0 || only_b < 0) throw std::invalid_argument("mcnemar_exact_p: negative counts");
+  const int n = only_a + only_b;
+  if (n == 0) return 1.0;
+  const int k = std::min(only_a, only_b);
+  // P(X <= k), X ~ Bin(n, 1/2), summed in log space (n reaches the thousands).
+  double tail = 0.0;
+  for (int i = 0; i <= k; ++i) {
+    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) - n * std::log(2.0));
+  }
+  return std::min(1.0, 2.0 * tail);
+}
+
+PairedSuccess paired_success(const std::vector<ScenarioResult>& a, const std::vector<ScenarioResult>& b) {
+  std::map<std::pair<std::string, int>, bool> in_b;
+  for (const auto& r : b) {
+    if (has_outcome(r)) in_b[{r.file, r.planning_problem}] = counts_as_success(r.outcome);
+  }
+  PairedSuccess out;
+  for (const auto& r : a) {
+    if (!has_outcome(r)) continue;
+    const auto it = in_b.find({r.file, r.planning_problem});
+    if (it == in_b.end()) continue;
+    ++out.pairs;
+    const bool sa = counts_as_success(r.outcome);
+    out.only_a += sa && !it->second ? 1 : 0;
+    out.only_b += !sa && it->second ? 1 : 0;
+  }
+  out.p = mcnemar_exact_p(out.only_a, out.only_b);
+  return out;
+}
+
 }  // namespace uap::experiments

@@ -40,6 +40,44 @@ void save_table(const ExperimentOptions& o, const std::string& name, const std::
   report.tables.push_back(dir / (name + ".csv"));
 }
 
+// The paired tests of one (suite, perception) block: every row against the table's first row with
+// the same planner, and with two or more planners every row's other planners against its first.
+void write_paired_tests(const ExperimentTable& t, const std::string& suite, const std::string& perception,
+                        const std::map<std::pair<std::size_t, std::string>, std::vector<ScenarioResult>>& ran,
+                        std::ostream& md, std::ostream& csv) {
+  struct Pair {
+    std::size_t row, against_row;
+    std::string planner, against_planner;
+  };
+  std::vector<Pair> pairs;
+  for (const auto& planner : t.planners) {
+    for (std::size_t ri = 1; ri < t.rows.size(); ++ri) pairs.push_back({ri, 0, planner, planner});
+  }
+  for (std::size_t pi = 1; pi < t.planners.size(); ++pi) {
+    for (std::size_t ri = 0; ri < t.rows.size(); ++ri) pairs.push_back({ri, ri, t.planners[pi], t.planners[0]});
+  }
+  bool header = false;
+  for (const Pair& q : pairs) {
+    const auto a = ran.find({q.row, q.planner});
+    const auto b = ran.find({q.against_row, q.against_planner});
+    if (a == ran.end() || b == ran.end()) continue;
+    if (!header) {
+      md << "Paired on the same scenarios (McNemar exact on success; only = scenarios where only that one "
+            "succeeds; * = p < 0.05):\n\n";
+      md << "| row | planner | against | pairs | only row | only against | p |\n|---|---|---|---|---|---|---|\n";
+      header = true;
+    }
+    const PairedSuccess s = paired_success(a->second, b->second);
+    const std::string against = t.rows[q.against_row].label + (q.planner == q.against_planner ? "" : " (" + q.against_planner + ")");
+    md << "| " << t.rows[q.row].label << " | " << q.planner << " | " << against << " | " << s.pairs << " | " << s.only_a
+       << " | " << s.only_b << " | " << fmt(s.p, "%.3f") << (s.p < 0.05 ? " *" : "") << " |\n";
+    csv << t.name << ',' << suite << ',' << perception << ",\"" << t.rows[q.row].label << "\"," << q.planner << ",\""
+        << t.rows[q.against_row].label << "\"," << q.against_planner << ',' << s.pairs << ',' << s.only_a << ','
+        << s.only_b << ',' << fmt(s.p, "%.4f") << '\n';
+  }
+  if (header) md << "\n";
+}
+
 void write_table(const ExperimentPlan& plan, const ExperimentTable& t, const ExperimentOptions& o,
                  const std::map<std::string, bool>& suite_present, ExperimentReport& report) {
   std::ostringstream md, csv;
@@ -50,6 +88,8 @@ void write_table(const ExperimentPlan& plan, const ExperimentTable& t, const Exp
   md << "\n\n";
   csv << "table,row,method,suite,planner,perception,n,sr,sr_lo,sr_hi,cr,cr_lo,cr_hi,as_mps,as_lo,as_hi,plan_ms_mean,"
          "paper_sr,paper_cr,paper_as\n";
+  std::ostringstream paired_csv;
+  paired_csv << "table,suite,perception,row,planner,against_row,against_planner,pairs,only_row,only_against,p\n";
   for (const auto& suite : t.suites) {
     const auto present = suite_present.find(suite);
     for (std::size_t qi = 0; qi < t.perceptions.size(); ++qi) {
@@ -61,7 +101,9 @@ void write_table(const ExperimentPlan& plan, const ExperimentTable& t, const Exp
       }
       md << "| row | planner | n | SR | CR | AS | plan ms | paper SR | paper CR | paper AS |\n";
       md << "|---|---|---|---|---|---|---|---|---|---|\n";
-      for (const auto& row : t.rows) {
+      std::map<std::pair<std::size_t, std::string>, std::vector<ScenarioResult>> ran;  // (row, planner)
+      for (std::size_t ri = 0; ri < t.rows.size(); ++ri) {
+        const auto& row = t.rows[ri];
         // the paper's figures belong to its own benchmark: shown beside paper_suite only
         const PaperFigures paper = suite == t.paper_suite ? row.paper_by_perception[qi] : PaperFigures{};
         for (const auto& planner : t.planners) {
@@ -73,7 +115,8 @@ void write_table(const ExperimentPlan& plan, const ExperimentTable& t, const Exp
                << paper_cell(paper.as_mps, "%.2f") << " |\n";
             continue;
           }
-          const CellFigures f = cell_figures(read_results_csv(results), plan.bootstrap_samples, plan.bootstrap_seed);
+          std::vector<ScenarioResult>& rs = ran[{ri, planner}] = read_results_csv(results);
+          const CellFigures f = cell_figures(rs, plan.bootstrap_samples, plan.bootstrap_seed);
           md << f.n << " | " << fmt(f.sr) << " [" << fmt(f.sr_lo) << ", " << fmt(f.sr_hi) << "] | " << fmt(f.cr) << " ["
              << fmt(f.cr_lo) << ", " << fmt(f.cr_hi) << "] | " << fmt(f.as_mps, "%.2f") << " [" << fmt(f.as_lo, "%.2f")
              << ", " << fmt(f.as_hi, "%.2f") << "] | " << fmt(f.plan_ms_mean, "%.1f") << " | " << paper_cell(paper.sr)
@@ -87,9 +130,13 @@ void write_table(const ExperimentPlan& plan, const ExperimentTable& t, const Exp
         }
       }
       md << "\n";
+      write_paired_tests(t, suite, perception, ran, md, paired_csv);
     }
   }
   save_table(o, t.name, md.str(), csv.str(), report);
+  const fs::path paired = o.out / (o.quick ? "tables-quick" : "tables") / (t.name + "_paired.csv");
+  write_file_atomically(paired, paired_csv.str());
+  report.tables.push_back(paired);
 }
 
 namespace pr = uap::prediction;

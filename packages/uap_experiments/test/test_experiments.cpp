@@ -183,7 +183,7 @@ TEST(Experiments, QuickRunWritesEveryTableThenResumesAndShardsToTheSameTables) {
   EXPECT_EQ(first.cells_run, 3);
   EXPECT_EQ(first.cells_reused, 0);
   EXPECT_EQ(first.cells_missing, 1);
-  ASSERT_EQ(first.tables.size(), 8U);  // three tables and the cells' wall times, .md and .csv
+  ASSERT_EQ(first.tables.size(), 11U);  // three tables (.md, .csv, _paired.csv) and the cells' wall times (.md, .csv)
   const std::string timing = read(o.out / "tables-quick/timing.md");
   EXPECT_NE(timing.find("| gen | cv | sampling | ideal | 3 | 2 | "), std::string::npos) << timing;
   EXPECT_NE(timing.find("| gen | oracle | sampling | ideal | 3 | 2 | "), std::string::npos) << timing;
@@ -194,6 +194,11 @@ TEST(Experiments, QuickRunWritesEveryTableThenResumesAndShardsToTheSameTables) {
   EXPECT_NE(a.find("| CV | sampling | 3 | "), std::string::npos) << a;
   EXPECT_NE(a.find("| Oracle | sampling | 3 | "), std::string::npos) << a;
   EXPECT_NE(a.find("0.732"), std::string::npos);  // the paper's figure beside ours
+  // Oracle against the first row (CV) on the same 3 scenarios, McNemar exact.
+  EXPECT_NE(a.find("McNemar exact"), std::string::npos) << a;
+  EXPECT_NE(a.find("| Oracle | sampling | CV | 3 | "), std::string::npos) << a;
+  EXPECT_NE(read(o.out / "tables-quick/t_a_paired.csv").find("t_a,gen,ideal,\"Oracle\",sampling,\"CV\",sampling,3,"),
+            std::string::npos);
   const std::string c = read(o.out / "tables-quick/t_c.md");
   EXPECT_NE(c.find("suite absent"), std::string::npos) << c;
   EXPECT_NE(c.find("not present"), std::string::npos) << c;

@@ -64,6 +64,37 @@ TEST(Metrics, WilsonInterval) {
   EXPECT_DOUBLE_EQ(hi, 1.0);
 }
 
+// Exact binomial tails by hand: 2 * sum_{i <= min(b, c)} C(b + c, i) / 2^(b + c), capped at 1.
+TEST(Metrics, McNemarExactAgainstHandComputedCases) {
+  EXPECT_DOUBLE_EQ(experiments::mcnemar_exact_p(0, 0), 1.0);
+  EXPECT_NEAR(experiments::mcnemar_exact_p(0, 5), 2.0 / 32.0, 1e-12);
+  EXPECT_NEAR(experiments::mcnemar_exact_p(1, 9), 22.0 / 1024.0, 1e-12);
+  EXPECT_NEAR(experiments::mcnemar_exact_p(8, 2), 112.0 / 1024.0, 1e-12);
+  EXPECT_DOUBLE_EQ(experiments::mcnemar_exact_p(3, 3), 1.0);
+  EXPECT_NEAR(experiments::mcnemar_exact_p(0, 1), 1.0, 1e-12);
+  // Large counts stay finite and symmetric; 400 vs 500 of 900 is far out in the tail.
+  const double p = experiments::mcnemar_exact_p(400, 500);
+  EXPECT_GT(p, 0.0);
+  EXPECT_LT(p, 0.002);
+  EXPECT_DOUBLE_EQ(p, experiments::mcnemar_exact_p(500, 400));
+  EXPECT_THROW((void)experiments::mcnemar_exact_p(-1, 2), std::invalid_argument);
+}
+
+TEST(Metrics, PairedSuccessPairsByFileAndPlanningProblem) {
+  std::vector<experiments::ScenarioResult> a = {row("s1", "success", 1), row("s2", "success", 1), row("s3", "timeout", 1),
+                                                row("s4", "success", 1), row("s5", "error", 0)};
+  std::vector<experiments::ScenarioResult> b = {row("s1", "success", 1), row("s2", "collision", 1),
+                                                row("s3", "success", 1), row("s5", "success", 1)};
+  a[3].planning_problem = 7;  // s4 is not in b at all
+  const experiments::PairedSuccess s = experiments::paired_success(a, b);
+  EXPECT_EQ(s.pairs, 3);  // s1, s2, s3 (s4 unpaired, s5 an error in a)
+  EXPECT_EQ(s.only_a, 1);
+  EXPECT_EQ(s.only_b, 1);
+  EXPECT_DOUBLE_EQ(s.p, 1.0);
+  b[0].planning_problem = 2;  // another planning problem of s1: no longer a pair
+  EXPECT_EQ(experiments::paired_success(a, b).pairs, 2);
+}
+
 TEST(Metrics, ResultFolderRoundTrip) {
   const auto dir = std::filesystem::temp_directory_path() / ("uap_sim_metrics_" + std::to_string(::getpid()));
   std::vector<experiments::ScenarioResult> rs = {row("b", "success", 10.25), row("a", "collision", 3.5)};

@@ -1,6 +1,6 @@
 // Per-scenario results and their summary (SR, SR incl. late, CR, off-road rate, timeout rate, AS,
-// planning time per step) with their intervals (Wilson; bootstrap), CSV / JSON / Markdown writers and
-// the CSV reader merge uses.
+// planning time per step) with their intervals (Wilson; bootstrap), the paired McNemar test of two
+// cells, CSV / JSON / Markdown writers and the CSV reader merge uses.
 #pragma once
 
 #include "uap_core/atomic_file.hpp"
@@ -122,6 +122,20 @@ struct CellFigures {
 [[nodiscard]] CellFigures cell_figures(const std::vector<ScenarioResult>& results, int samples,
                                        std::uint64_t seed);
 
+
+/// Exact two-sided McNemar test on success: with b scenarios where only A succeeds and c where
+/// only B does, p = min(1, 2 P(X <= min(b, c))) for X ~ Binomial(b + c, 1/2); 1 when b + c = 0.
+[[nodiscard]] double mcnemar_exact_p(int only_a, int only_b);
+
+/// Two cells compared on the scenarios both ran (paired by file and planning problem, runs with
+/// an outcome only).
+struct PairedSuccess {
+  int pairs = 0;   ///< scenarios in both cells
+  int only_a = 0;  ///< of them, A succeeds and B does not
+  int only_b = 0;  ///< B succeeds and A does not
+  double p = 1.0;  ///< mcnemar_exact_p(only_a, only_b)
+};
+[[nodiscard]] PairedSuccess paired_success(const std::vector<ScenarioResult>& a, const std::vector<ScenarioResult>& b);
 
 /// Rows sorted by (method, planner, perception, file): the canonical order of every output.
 void sort_results(std::vector<ScenarioResult>& results);
