@@ -338,7 +338,38 @@ nlohmann::json summary_json(const std::vector<Summary>& summaries) {
   return {{"summaries", rows}};
 }
 
-void write_summary_markdown(std::ostream& out, const std::vector<Summary>& summaries) {
+namespace {
+
+void write_paired_markdown(std::ostream& out, const std::vector<Summary>& summaries,
+                           const std::vector<ScenarioResult>& results) {
+  const std::size_t g = summaries.size();
+  if (g < 2 || results.empty()) return;
+  std::vector<std::vector<ScenarioResult>> rows(g);
+  for (const auto& r : results) {
+    for (std::size_t i = 0; i < g; ++i) {
+      const Summary& s = summaries[i];
+      if (r.method == s.method && r.planner == s.planner && r.perception == s.perception) rows[i].push_back(r);
+    }
+  }
+  const auto name = [&](std::size_t i) {
+    return summaries[i].method + " / " + summaries[i].planner + " / " + summaries[i].perception;
+  };
+  out << "\nPaired on the same scenarios (McNemar exact on success; only = scenarios where only that one succeeds; "
+         "* = p < 0.05):\n\n| A | B | pairs | only A | only B | p |\n|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < g; ++i) {
+    for (std::size_t j = i + 1; j < g; ++j) {
+      if (g > 6 && i > 0) break;
+      const PairedSuccess p = paired_success(rows[i], rows[j]);
+      out << "| " << name(i) << " | " << name(j) << " | " << p.pairs << " | " << p.only_a << " | " << p.only_b << " | "
+          << fmt(p.p, "%.3f") << (p.p < 0.05 ? " *" : "") << " |\n";
+    }
+  }
+}
+
+}  // namespace
+
+void write_summary_markdown(std::ostream& out, const std::vector<Summary>& summaries,
+                            const std::vector<ScenarioResult>& results) {
   out << "| method | planner | perception | n | SR | SR incl. late | CR | off-road | timeout | AS (m/s) | "
          "plan ms mean | plan ms p99 | jerk (m/s³) | steer rate (rad/s) | fallback |\n";
   out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -369,6 +400,7 @@ void write_summary_markdown(std::ostream& out, const std::vector<Summary>& summa
            [&](const Summary& s) { return nonzero(s.skipped); });
   out << "\n";
   write_failure_table_markdown(out, summaries);
+  write_paired_markdown(out, summaries, results);
   out << "\nSR: success inside the goal's time interval; SR incl. late: also reached after it; CR: collision or "
          "off-road. Brackets: Wilson 95 % intervals.\n";
 }
@@ -415,8 +447,9 @@ std::vector<Summary> write_result_dir(const std::filesystem::path& dir, std::vec
   write_file_atomically(dir / "results.csv", r.str());
   write_file_atomically(dir / "steps.csv", s.str());
   // Summarise what the files hold (values as printed), so a merge of shards gives the same numbers.
-  const auto summaries = summarize(read_results_csv(dir / "results.csv"), read_steps_csv(dir / "steps.csv"));
-  write_summary_markdown(m, summaries);
+  const auto written = read_results_csv(dir / "results.csv");
+  const auto summaries = summarize(written, read_steps_csv(dir / "steps.csv"));
+  write_summary_markdown(m, summaries, written);
   write_file_atomically(dir / "summary.json", summary_json(summaries).dump(2) + "\n");
   write_file_atomically(dir / "summary.md", m.str());
   return summaries;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -114,6 +115,27 @@ TEST(Metrics, ResultFolderRoundTrip) {
   EXPECT_DOUBLE_EQ(back[1].mean_speed_mps, 10.25);
   ASSERT_EQ(back_steps.size(), 1u);
   for (const char* f : {"results.csv", "steps.csv", "summary.json", "summary.md"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Metrics, SummaryOfTwoMethodsCarriesTheirPairedTest) {
+  const auto dir = std::filesystem::temp_directory_path() / ("uap_sim_paired_" + std::to_string(::getpid()));
+  std::vector<experiments::ScenarioResult> rs;
+  for (int i = 0; i < 6; ++i) {
+    experiments::ScenarioResult a = row("s" + std::to_string(i), "success", 10.0);
+    a.method = "cv";
+    experiments::ScenarioResult b = row("s" + std::to_string(i), i < 1 ? "success" : "timeout", 10.0);
+    b.method = "oracle";
+    rs.push_back(a);
+    rs.push_back(b);
+  }
+  experiments::write_result_dir(dir, rs, {});
+  std::ifstream in(dir / "summary.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // only cv succeeds on 5 of the 6: p = 2 / 32
+  EXPECT_NE(md.find("| cv / solution_replay / ideal | oracle / solution_replay / ideal | 6 | 5 | 0 | 0.062 |"),
+            std::string::npos)
+      << md;
   std::filesystem::remove_all(dir);
 }
 

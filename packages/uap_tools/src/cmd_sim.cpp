@@ -207,11 +207,12 @@ struct EvaluateArgs {
   bool quiet = false;
 };
 
-void print_summary(const std::vector<experiments::Summary>& s, bool json) {
+void print_summary(const std::vector<experiments::Summary>& s, const std::vector<experiments::ScenarioResult>& results,
+                   bool json) {
   if (json) {
     std::cout << experiments::summary_json(s).dump(2) << "\n";
   } else {
-    experiments::write_summary_markdown(std::cout, s);
+    experiments::write_summary_markdown(std::cout, s, results);
   }
 }
 
@@ -245,7 +246,7 @@ int run_evaluate(const EvaluateArgs& a) {
     if (!a.lattice.empty()) req.method_params["lattice"] = a.lattice;
     const auto out = experiments::evaluate(req, std::cerr);
     const auto summaries = experiments::write_result_dir(a.out, out.results, out.steps);
-    print_summary(summaries, a.json);
+    print_summary(summaries, out.results, a.json);
     if (!a.json) std::cout << "\nresults in " << a.out << "/ (results.csv, steps.csv, summary.json, summary.md)\n";
     int errors = 0;
     for (const auto& r : out.results) {
@@ -279,7 +280,7 @@ int run_merge(const MergeArgs& a) {
       }
     }
     const auto summaries = experiments::write_result_dir(a.out, results, steps);
-    print_summary(summaries, a.json);
+    print_summary(summaries, results, a.json);
     if (!a.json) std::cout << "\nmerged " << a.dirs.size() << " result folders into " << a.out << "/\n";
     return kOk;
   });

@@ -148,7 +148,10 @@ void write_steps_csv(std::ostream& out, const std::vector<StepTime>& steps);
 [[nodiscard]] std::vector<StepTime> read_steps_csv(const std::filesystem::path& file);
 
 [[nodiscard]] nlohmann::json summary_json(const std::vector<Summary>& summaries);
-void write_summary_markdown(std::ostream& out, const std::vector<Summary>& summaries);
+/// With `results` (the rows summarised), also the paired McNemar tests of the groups (every pair
+/// when there are at most 6 groups, else each against the first).
+void write_summary_markdown(std::ostream& out, const std::vector<Summary>& summaries,
+                            const std::vector<ScenarioResult>& results = {});
 /// The per-failure-cause table: one row per group, one column per cause (timeouts: never reached,
 /// orientation, velocity, missed in time; collisions: rear-ended, hit while standing, ego at
 /// fault; off-road; late), counts over n.
