@@ -34,13 +34,13 @@ foreach(exe uap uap_write_samples)
   install(TARGETS ${exe} RUNTIME DESTINATION bin)
 endforeach()
 
-uap_add_tests(TESTS test_cli test_samples test_sim_cli test_risk_cli test_prediction_cli test_dds_cli test_experiments_cli test_bad_inputs test_determinism test_crash_safety
+uap_add_tests(TESTS test_cli test_cli_docs test_samples test_sim_cli test_risk_cli test_prediction_cli test_dds_cli test_experiments_cli test_bad_inputs test_determinism test_crash_safety
   LIBS uap_cli
   DEFINITIONS UAP_BINARY="$<TARGET_FILE:uap>"
               UAP_REPO_ROOT="${UAP_REPO_ROOT}"
               UAP_SHARED_SCENARIOS="${UAP_REPO_ROOT}/../shared/scenarios/commonroad")
 if(BUILD_TESTING)
-  foreach(t test_cli test_samples test_sim_cli test_risk_cli test_prediction_cli test_dds_cli test_experiments_cli test_bad_inputs test_determinism test_crash_safety)
+  foreach(t test_cli test_cli_docs test_samples test_sim_cli test_risk_cli test_prediction_cli test_dds_cli test_experiments_cli test_bad_inputs test_determinism test_crash_safety)
     add_dependencies(${t} uap)
   endforeach()
 endif()

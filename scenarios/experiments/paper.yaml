@@ -1,5 +1,5 @@
 # The paper's planning experiments (Tables 2-7) as one plan: `uap experiments scenarios/experiments/paper.yaml --out DIR [--jobs N] [--shard i/n] [--quick]`.
-# Format: docs/uap_sim.md ("uap experiments"); methods: methods.yaml and docs/methods.md. The
+# Format: docs/cli.md ("uap experiments"); methods: methods.yaml and docs/methods.md. The
 # paper's figures (SR, CR, AS) stand beside ours for the generated suite. Not here: the paper's
 # Trajectron++ rows of Tables 1 and 2 (no Trajectron++ model in this product). Table 1 is
 # `uap eval-prediction`'s metrics of the shipped models; the case figures are `uap compare` runs.

@@ -150,7 +150,7 @@ TEST_F(BadInputs, AFolderGivenAsAScenarioIsNamedAsAFolder) {
 }
 
 TEST_F(BadInputs, AScenarioWithoutPlanningProblemCannotBeDriven) {
-  // info and render describe such a file and evaluate counts it as skipped (docs/uap_sim.md); the
+  // info and render describe such a file and evaluate counts it as skipped (docs/cli.md); the
   // commands that drive it say why they cannot.
   const fs::path f = scenario("bad_no_planning_problem.xml");
   EXPECT_EQ(run("info " + f.string()).status, 0);
