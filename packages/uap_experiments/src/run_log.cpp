@@ -13,6 +13,7 @@ nlohmann::json step_json(const sim::StepRecord& s) {
                       {"a", s.ego.a},
                       {"plan_ms", s.plan_ms},
                       {"status", std::string(core::to_string(s.status))},
+                      {"reason", s.reason},
                       {"observed", s.observed},
                       {"present", s.present},
                       {"observed_ids", s.observed_ids}};
