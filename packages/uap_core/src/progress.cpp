@@ -14,11 +14,17 @@ std::string progress_line(int done, int total, double elapsed_s, int width) {
   std::string bar = "[" + std::string(static_cast<std::size_t>(fill), '#') +
                     std::string(static_cast<std::size_t>(width - fill), '.') + "]";
   char buf[160];
+  char rate[32] = "";
+  if (done > 0 && elapsed_s > 0.0) {
+    const double r = done / elapsed_s;
+    std::snprintf(rate, sizeof rate, "  %.*f/s", r < 10.0 ? 2 : 1, r);
+  }
   if (done > 0 && done < total) {
     const double eta = elapsed_s / done * (total - done);
-    std::snprintf(buf, sizeof buf, " %d/%d %3.0f%%  elapsed %.0fs  ETA %.0fs", done, total, 100 * f, elapsed_s, eta);
+    std::snprintf(buf, sizeof buf, " %d/%d %3.0f%%%s  elapsed %.0fs  ETA %.0fs", done, total, 100 * f, rate, elapsed_s,
+                  eta);
   } else {
-    std::snprintf(buf, sizeof buf, " %d/%d %3.0f%%  elapsed %.0fs", done, total, 100 * f, elapsed_s);
+    std::snprintf(buf, sizeof buf, " %d/%d %3.0f%%%s  elapsed %.0fs", done, total, 100 * f, rate, elapsed_s);
   }
   return bar + buf;
 }
@@ -31,14 +37,19 @@ ProgressBar::ProgressBar(std::ostream* out, int total, std::string label)
 
 void ProgressBar::update(int done) {
   if (out_ == nullptr || finished_) return;
-  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  update_at(done, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count());
+}
+
+void ProgressBar::update_at(int done, double el) {
+  if (out_ == nullptr || finished_) return;
   if (interactive_) {
     *out_ << "\r" << label_ << ' ' << progress_line(done, total_, el) << std::flush;
     return;
   }
   const int decile = total_ > 0 ? done * 10 / total_ : 10;
-  if (decile == last_decile_) return;
+  if (decile == last_decile_ && el - last_line_s_ < kLogInterval_s) return;
   last_decile_ = decile;
+  last_line_s_ = el;
   *out_ << label_ << ' ' << progress_line(done, total_, el) << '\n' << std::flush;
 }
 

@@ -30,6 +30,27 @@ TEST(Progress, LogModePrintsOneLinePerTenthAndNoCarriageReturn) {
   EXPECT_NE(s.find("work [##############################] 200/200"), std::string::npos);
 }
 
+TEST(Progress, LogModeAlsoPrintsAfterThirtySecondsWithoutALine) {
+  std::ostringstream out;
+  core::ProgressBar bar(&out, 1000, "work", false);
+  bar.update_at(0, 0.0);    // 0 %
+  bar.update_at(5, 10.0);   // same tenth, 10 s: nothing
+  bar.update_at(6, 31.0);   // same tenth, 31 s since the last line: a line
+  bar.update_at(7, 40.0);   // 9 s later: nothing
+  bar.update_at(100, 45.0); // a new tenth: a line
+  const std::string s = out.str();
+  EXPECT_EQ(std::count(s.begin(), s.end(), '\n'), 3) << s;
+  EXPECT_NE(s.find("6/1000"), std::string::npos) << s;
+  EXPECT_NE(s.find("100/1000"), std::string::npos) << s;
+  EXPECT_EQ(s.find("5/1000"), std::string::npos) << s;
+}
+
+TEST(Progress, LineHasTheRate) {
+  EXPECT_NE(core::progress_line(10, 40, 5.0).find("2.00/s"), std::string::npos) << core::progress_line(10, 40, 5.0);
+  EXPECT_NE(core::progress_line(300, 400, 10.0).find("30.0/s"), std::string::npos);
+  EXPECT_EQ(core::progress_line(0, 40, 0.0).find("/s"), std::string::npos);
+}
+
 TEST(Progress, TerminalModeRedrawsInPlace) {
   std::ostringstream out;
   core::ProgressBar bar(&out, 3, "work", true);

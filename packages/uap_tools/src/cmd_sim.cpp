@@ -48,6 +48,7 @@ struct GenerateArgs {
   std::string preset;
   std::string config;
   int jobs = 1;
+  bool quiet = false;
 };
 
 int run_generate(const GenerateArgs& a) {
@@ -65,7 +66,7 @@ int run_generate(const GenerateArgs& a) {
       if (a.count < 1) throw std::invalid_argument("--count N (N >= 1) is required without --preset");
       req.count = a.count;
     }
-    const auto entries = generator::generate_dataset(req, &std::cerr);
+    const auto entries = generator::generate_dataset(req, a.quiet ? nullptr : &std::cerr);
     std::map<std::string, int> per_kind, per_split;
     int rare = 0;
     for (const auto& e : entries) {
@@ -363,6 +364,7 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   gen->add_option("--preset", g->preset, "'paper': the paper-sized dataset, 2000 scenarios split 3:1:1");
   add_jobs_option(*gen, g->jobs);
   gen->add_option("--config", g->config, "generator parameters (YAML, see packages/uap_generator/config/generator.yaml)");
+  gen->add_flag("--quiet", g->quiet, "no progress bar");
 
   const auto [run, r] = add_command(app, out, "run", "run one scenario in closed loop; per-step log and pictures", run_run);
   add_scenario_option(*run, r->file);
