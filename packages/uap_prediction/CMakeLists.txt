@@ -13,14 +13,14 @@ find_package(nlohmann_json REQUIRED)
 
 uap_add_library(uap_prediction
   SOURCES src/constant_velocity.cpp src/features.cpp src/dataset.cpp src/model_config.cpp src/network.cpp
-          src/training.cpp src/network_predictor.cpp src/metrics.cpp
+          src/training.cpp src/network_predictor.cpp src/metrics.cpp src/flops.cpp
   PUBLIC uap_core::uap_core uap_scenario::uap_scenario
   PRIVATE ${TORCH_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
 uap_install_package(TARGETS uap_prediction
   DEPENDENCIES uap_core uap_scenario Torch yaml-cpp nlohmann_json
   SHARE config)
 
-uap_add_tests(TESTS test_constant_velocity test_features test_metrics LIBS uap_prediction)
+uap_add_tests(TESTS test_constant_velocity test_features test_metrics test_flops LIBS uap_prediction)
 # Uses the internal LibTorch header (src/network_impl.hpp) for the loss tests.
 uap_add_tests(TESTS test_network LIBS uap_prediction ${TORCH_LIBRARIES}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/src TIMEOUT 120)
