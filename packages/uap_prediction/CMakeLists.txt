@@ -13,7 +13,7 @@ find_package(nlohmann_json REQUIRED)
 
 uap_add_library(uap_prediction
   SOURCES src/constant_velocity.cpp src/features.cpp src/dataset.cpp src/model_config.cpp src/network.cpp
-          src/training.cpp src/network_predictor.cpp src/metrics.cpp src/flops.cpp
+          src/training.cpp src/network_predictor.cpp src/packed_ensemble.cpp src/metrics.cpp src/flops.cpp
   PUBLIC uap_core::uap_core uap_scenario::uap_scenario
   PRIVATE ${TORCH_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
 uap_install_package(TARGETS uap_prediction
@@ -24,6 +24,9 @@ uap_add_tests(TESTS test_constant_velocity test_features test_metrics test_flops
 # Uses the internal LibTorch header (src/network_impl.hpp) for the loss tests.
 uap_add_tests(TESTS test_network LIBS uap_prediction ${TORCH_LIBRARIES}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/src TIMEOUT 120)
+
+uap_add_tests(TESTS test_network_predictor LIBS uap_prediction TIMEOUT 300
+  DEFINITIONS UAP_PREDICTION_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models" UAP_SCENARIOS_DIR="${UAP_REPO_ROOT}/scenarios")
 
 uap_add_benchmark(bench_network_predictor LIBS uap_prediction
   DEFINITIONS UAP_PREDICTION_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")

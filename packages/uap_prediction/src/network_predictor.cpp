@@ -1,6 +1,8 @@
 // Ensemble loading and the NetworkPredictor.
 #include "uap_prediction/network_predictor.hpp"
 
+#include "packed_ensemble.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -15,6 +17,7 @@ namespace fs = std::filesystem;
 Ensemble::Ensemble(ModelConfig config, std::vector<PredictionNetwork> members)
     : config_(std::move(config)), members_(std::move(members)) {
   if (members_.empty()) throw std::invalid_argument("Ensemble: needs at least one member");
+  packed_ = std::make_shared<const PackedEnsemble>(members_);
 }
 
 std::shared_ptr<const Ensemble> Ensemble::load(const fs::path& dir, int max_members) {
@@ -49,6 +52,10 @@ std::shared_ptr<const Ensemble> Ensemble::load(const fs::path& dir, int max_memb
 }
 
 std::vector<RawPrediction> Ensemble::predict(const std::vector<AgentFeatures>& agents) const {
+  return packed_->predict(agents);
+}
+
+std::vector<RawPrediction> Ensemble::predict_reference(const std::vector<AgentFeatures>& agents) const {
   return predict_ensemble(members_, agents);
 }
 

@@ -16,6 +16,8 @@
 
 namespace uap::prediction {
 
+class PackedEnsemble;  // the fast inference path (src/packed_ensemble.hpp)
+
 /// A trained model folder: model.yaml (config, member list) + member_MM/weights.pt.
 class Ensemble {
  public:
@@ -28,12 +30,17 @@ class Ensemble {
   [[nodiscard]] const ModelConfig& config() const { return config_; }
   [[nodiscard]] int members() const { return static_cast<int>(members_.size()); }
   [[nodiscard]] const PredictionNetwork& member(int m) const { return members_[static_cast<std::size_t>(m)]; }
-  /// One RawPrediction per member.
+  /// One RawPrediction per member: all members, obstacles and modes in one batched pass per layer
+  /// (the members' weights stacked once, at construction).
   [[nodiscard]] std::vector<RawPrediction> predict(const std::vector<AgentFeatures>& agents) const;
+  /// The same through predict_ensemble (the members' modules, stepped together): the unoptimised
+  /// path predict() is tested against (equal within 1e-5 m).
+  [[nodiscard]] std::vector<RawPrediction> predict_reference(const std::vector<AgentFeatures>& agents) const;
 
  private:
   ModelConfig config_;
   std::vector<PredictionNetwork> members_;
+  std::shared_ptr<const PackedEnsemble> packed_;
 };
 
 /// Names of the model's folder files (written by `uap train`).
