@@ -13,9 +13,12 @@ find_package(nlohmann_json REQUIRED)
 
 uap_add_library(uap_prediction
   SOURCES src/constant_velocity.cpp src/features.cpp src/dataset.cpp src/model_config.cpp src/network.cpp
-          src/training.cpp src/network_predictor.cpp src/packed_ensemble.cpp src/metrics.cpp src/flops.cpp
+          src/training.cpp src/network_predictor.cpp src/packed_ensemble.cpp src/gru_gates.cpp src/metrics.cpp src/flops.cpp
   PUBLIC uap_core::uap_core uap_scenario::uap_scenario
   PRIVATE ${TORCH_LIBRARIES} yaml-cpp nlohmann_json::nlohmann_json)
+# Lets GCC if-convert the branch-free exp's clamps and vectorise the GRU gates (does not change
+# any value: it only drops the assumption that a float compare may trap).
+set_source_files_properties(src/gru_gates.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 uap_install_package(TARGETS uap_prediction
   DEPENDENCIES uap_core uap_scenario Torch yaml-cpp nlohmann_json
   SHARE config)

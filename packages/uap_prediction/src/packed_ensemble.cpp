@@ -2,6 +2,8 @@
 // members at once.
 #include "packed_ensemble.hpp"
 
+#include "gru_gates.hpp"
+
 #include <array>
 
 namespace uap::prediction {
@@ -36,21 +38,21 @@ std::pair<torch::Tensor, torch::Tensor> folded_biases(const torch::Tensor& b_ih,
 
 /// Runs `steps` GRU steps over [M, rows, H] states. `gi_rz(t)`: the input part of step t with the
 /// folded biases and b_hn in the n third ([M, rows, 3H]); `gi_n(t)`: the input part of n
-/// ([M, rows, H]). Step t's state is written to `state(t)`; `h0` is the initial state.
+/// ([M, rows, H], rows contiguous); step t's state is written to `state(t)` (rows contiguous); `h0`
+/// is the initial state. Per step: one batched product, then the gates in one pass (gru_gates).
 template <class GiRz, class GiN, class State>
 void run_gru(const torch::Tensor& whh, std::int64_t steps, const torch::Tensor& h0, GiRz gi_rz, GiN gi_n, State state) {
   const std::int64_t M = h0.size(0), rows = h0.size(1), H = h0.size(2);
   torch::Tensor g = torch::empty({M, rows, 3 * H});
-  const torch::Tensor rz = g.narrow(2, 0, 2 * H), r = g.narrow(2, 0, H), z = g.narrow(2, H, H), gh_n = g.narrow(2, 2 * H, H);
-  torch::Tensor n = torch::empty({M, rows, H});
   torch::Tensor h = h0;
   for (std::int64_t t = 0; t < steps; ++t) {
     torch::baddbmm_out(g, gi_rz(t), h, whh);  // r, z pre-activations; W_hn h + b_hn
-    rz.sigmoid_();
-    torch::addcmul_out(n, gi_n(t), r, gh_n);
-    n.tanh_();
+    const torch::Tensor in = gi_n(t);
     torch::Tensor next = state(t);
-    torch::lerp_out(next, n, h, z);  // (1 - z) n + z h
+    for (std::int64_t m = 0; m < M; ++m) {
+      gru_gates(g.data_ptr<float>() + m * g.stride(0), g.stride(1), in.data_ptr<float>() + m * in.stride(0), in.stride(1),
+                h.data_ptr<float>() + m * h.stride(0), next.data_ptr<float>() + m * next.stride(0), rows, H);
+    }
     h = next;
   }
 }
