@@ -6,6 +6,8 @@
 //   BM_EnsemblePredict          NetworkPredictor::predict (features + network + world frame)
 //   BM_EnsembleNetwork/fast     Ensemble::predict on prepared features (the batched path)
 //   BM_EnsembleNetwork/reference Ensemble::predict_reference (the unoptimised path, same run)
+//   BM_EnsemblePredictWithinReach  as BM_EnsemblePredict with the reach filter of an ego at the
+//                               first car (10 m/s, 3 s, a 5 m risk cut-off)
 #include "../test/scene.hpp"
 #include "uap_prediction/flops.hpp"
 #include "uap_prediction/network_predictor.hpp"
@@ -48,7 +50,7 @@ std::vector<AgentFeatures> features_of(const std::vector<uap::core::ObservedObst
   return agents;
 }
 
-void BM_EnsemblePredict(benchmark::State& state) {
+void run_predictor(benchmark::State& state, bool within_reach) {
   use_single_torch_thread();
   const int members = static_cast<int>(state.range(0));
   const int obstacles = static_cast<int>(state.range(1));
@@ -59,15 +61,29 @@ void BM_EnsemblePredict(benchmark::State& state) {
   const MapSegments map = MapSegments::from_scenario(scene);
   NetworkPredictor p(model, map);
   const auto observed = observe_recorded(scene, 40, m.network.features.history_steps);
+  std::size_t predicted = observed.size();
+  if (within_reach) {
+    PredictionReach reach;
+    const auto& ego = observed.front().history.back().state;
+    reach.ego_position = uap::core::Vec2(ego.x, ego.y);
+    reach.radius_m = 10.0 * 3.0 + 0.5 * 3.0 * 9.0 + 2.5 + 5.0;  // v T + a T^2 / 2 + ego half-diagonal + cut-off
+    p.set_reach(reach);
+    predicted = p.predict(observed, 4.0, m.network.features.future_steps, 0.1).obstacles.size();
+  }
   for (auto _ : state) {
     auto set = p.predict(observed, 4.0, m.network.features.future_steps, 0.1);
     benchmark::DoNotOptimize(set);
   }
-  set_flop_counters(state, *model, features_of(observed, map, m.network.features));
+  if (!within_reach) set_flop_counters(state, *model, features_of(observed, map, m.network.features));
   state.SetLabel(weights + " M=" + std::to_string(members) + " K=" + std::to_string(m.network.modes) +
-                 " obstacles=" + std::to_string(obstacles));
+                 " obstacles=" + std::to_string(obstacles) + " predicted=" + std::to_string(predicted));
 }
+
+void BM_EnsemblePredict(benchmark::State& state) { run_predictor(state, false); }
 BENCHMARK(BM_EnsemblePredict)->Args({5, 20})->Args({1, 20})->Args({5, 1})->Unit(benchmark::kMillisecond);
+
+void BM_EnsemblePredictWithinReach(benchmark::State& state) { run_predictor(state, true); }
+BENCHMARK(BM_EnsemblePredictWithinReach)->Args({5, 20})->Unit(benchmark::kMillisecond);
 
 void BM_EnsembleNetwork(benchmark::State& state) {
   use_single_torch_thread();

@@ -59,6 +59,17 @@ std::vector<RawPrediction> Ensemble::predict_reference(const std::vector<AgentFe
   return predict_ensemble(members_, agents);
 }
 
+bool within_reach(const core::ObservedObstacle& o, const PredictionReach& reach, double horizon_s) {
+  for (auto it = o.history.rbegin(); it != o.history.rend(); ++it) {
+    if (!it->observed) continue;
+    const core::State& s = it->state;
+    const double travel = std::abs(s.v) * horizon_s + 0.5 * reach.obstacle_accel_mps2 * horizon_s * horizon_s;
+    const double r = reach.radius_m + std::hypot(o.length_m, o.width_m) / 2.0 + travel;
+    return std::hypot(s.x - reach.ego_position.x(), s.y - reach.ego_position.y()) <= r;
+  }
+  return false;
+}
+
 NetworkPredictor::NetworkPredictor(std::shared_ptr<const Ensemble> model, MapSegments map, std::string name)
     : model_(std::move(model)), map_(std::move(map)), name_(std::move(name)) {
   if (!model_) throw std::invalid_argument("NetworkPredictor: no model");
@@ -89,6 +100,8 @@ core::PredictionSet NetworkPredictor::predict(const std::vector<core::ObservedOb
       }
     }
     if (last == nullptr) continue;
+    // The obstacle's prediction spans the horizon plus the age of its latest observation.
+    if (reach_ && !within_reach(observed[i], *reach_, horizon_steps * dt_s + std::max(0.0, t0_s - last->state.t_s))) continue;
     agents.push_back(encode_agent(observed, i, map_, fc));
     which.push_back(i);
     latest.push_back(last);

@@ -1,5 +1,7 @@
 // The ensemble's fast path against the unoptimised one (Ensemble::predict vs predict_reference) on
-// feature sets built from shipped scenarios and the shipped models.
+// feature sets built from shipped scenarios and the shipped models, and the predictor's reach
+// filter (obstacles beyond it are absent, the others unchanged to float rounding: not bit-identical,
+// because the batched products and convolutions round differently for another number of rows).
 #include "scene.hpp"
 #include "uap_prediction/network_predictor.hpp"
 #include "uap_scenario/io.hpp"
@@ -20,6 +22,8 @@ namespace fs = std::filesystem;
 
 // Tolerances of the fast path: means and standard deviations [m], rho and weights [-].
 constexpr double kMeanTolM = 1e-5, kSigmaTolM = 1e-5, kRhoTol = 1e-5, kWeightTol = 1e-5;
+// World covariances [m^2]: sigma^2 of up to a few metres, so 1e-5 m on sigma is up to ~1e-4 m^2.
+constexpr double kCovTolM2 = 1e-4;
 
 /// Every obstacle's features at `step` (those with an observed sample), as NetworkPredictor builds them.
 std::vector<AgentFeatures> features_at(const scenario::Scenario& s, int step, const FeatureConfig& f) {
@@ -111,6 +115,76 @@ TEST(EnsembleFastPath, EmptyInputGivesEmptyPredictions) {
   ASSERT_EQ(r.size(), 2U);
   EXPECT_EQ(r[0].n, 0);
   EXPECT_EQ(r[0].modes, 4);
+}
+
+core::ObservedObstacle obstacle_at(double x, double y, double v) {
+  core::ObservedObstacle o;
+  o.length_m = 4.0;
+  o.width_m = 3.0;  // half diagonal 2.5 m
+  core::ObservedSample s;
+  s.observed = true;
+  s.state.x = x;
+  s.state.y = y;
+  s.state.v = v;
+  o.history.push_back(s);
+  return o;
+}
+
+TEST(PredictionReach, RadiusPlusFootprintPlusTravel) {
+  PredictionReach r;
+  r.ego_position = core::Vec2(10.0, 0.0);
+  r.radius_m = 20.0;
+  r.obstacle_accel_mps2 = 2.0;
+  // Standing: 20 + 2.5 + 1/2 2 3^2 = 31.5 m.
+  EXPECT_TRUE(within_reach(obstacle_at(10.0 + 31.4, 0.0, 0.0), r, 3.0));
+  EXPECT_FALSE(within_reach(obstacle_at(10.0, -31.6, 0.0), r, 3.0));
+  // At -5 m/s (reversing counts like forward): + 15 m.
+  EXPECT_TRUE(within_reach(obstacle_at(10.0 + 46.4, 0.0, -5.0), r, 3.0));
+  EXPECT_FALSE(within_reach(obstacle_at(10.0 + 46.6, 0.0, 5.0), r, 3.0));
+  core::ObservedObstacle unseen = obstacle_at(10.0, 0.0, 0.0);
+  unseen.history.back().observed = false;
+  EXPECT_FALSE(within_reach(unseen, r, 3.0));
+}
+
+TEST(PredictionReach, ObstaclesBeyondAreAbsentTheOthersUnchanged) {
+  const auto model = shipped("sau_lau_eu", 5);
+  const scenario::Scenario s = test::straight_road(20, 60);
+  const auto observed = observe_recorded(s, 40, model->config().network.features.history_steps);
+  NetworkPredictor all(model, MapSegments::from_scenario(s)), near(model, MapSegments::from_scenario(s));
+  PredictionReach reach;
+  reach.ego_position = core::Vec2(0.0, 0.0);
+  reach.radius_m = 30.0;
+  reach.obstacle_accel_mps2 = 3.0;
+  near.set_reach(reach);
+  const core::PredictionSet a = all.predict(observed, 4.0, 30, 0.1), b = near.predict(observed, 4.0, 30, 0.1);
+  ASSERT_EQ(a.obstacles.size(), observed.size());
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < observed.size(); ++i) {
+    const bool inside = within_reach(observed[i], reach, 3.0);
+    const core::ObstaclePrediction* pb = nullptr;
+    for (const auto& p : b.obstacles) {
+      if (p.obstacle_id() == observed[i].id) pb = &p;
+    }
+    ASSERT_EQ(pb != nullptr, inside) << "obstacle " << observed[i].id;
+    if (!inside) continue;
+    ++kept;
+    const core::ObstaclePrediction& pa = a.obstacles[i];
+    for (int m = 0; m < pa.members(); ++m) {
+      for (int k = 0; k < pa.modes(); ++k) {
+        ASSERT_NEAR(pa.weight(m, k), pb->weight(m, k), kWeightTol);
+        for (int t = 0; t < pa.steps(); ++t) {
+          ASSERT_LE((pa.at(m, k, t).mean - pb->at(m, k, t).mean).cwiseAbs().maxCoeff(), kMeanTolM);
+          ASSERT_LE((pa.at(m, k, t).cov - pb->at(m, k, t).cov).cwiseAbs().maxCoeff(), kCovTolM2);
+        }
+      }
+    }
+  }
+  // The scene spreads the cars over ~350 m: some are in, some out.
+  EXPECT_GT(kept, 1U);
+  EXPECT_LT(kept, observed.size());
+  EXPECT_EQ(b.obstacles.size(), kept);
+  near.set_reach(std::nullopt);
+  EXPECT_EQ(near.predict(observed, 4.0, 30, 0.1).obstacles.size(), observed.size());
 }
 
 }  // namespace

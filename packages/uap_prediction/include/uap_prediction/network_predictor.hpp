@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -43,6 +44,24 @@ class Ensemble {
   std::shared_ptr<const PackedEnsemble> packed_;
 };
 
+/// Where the planner can be this cycle, for NetworkPredictor::set_reach: obstacles that cannot come
+/// within the risk model's cut-off of any candidate's footprint over the horizon are not predicted.
+/// Obstacle i is predicted when
+///   |p_i - ego_position| <= radius_m + r_i + |v_i| T + 1/2 obstacle_accel_mps2 T^2
+/// (p_i, v_i: its latest observed position and speed, r_i: half its diagonal, T = horizon_steps dt):
+/// the obstacle's predicted means are assumed to stay within |v_i| T + 1/2 a T^2 of p_i.
+struct PredictionReach {
+  core::Vec2 ego_position = core::Vec2::Zero();  ///< ego's reference point now [m]
+  /// The farthest any candidate's reference point gets from ego_position over the horizon, plus
+  /// the ego's footprint half-diagonal, plus the risk model's cut-off (RiskParameters::cutoff_m) [m].
+  double radius_m = 0.0;
+  double obstacle_accel_mps2 = 10.0;  ///< bound on |mean - CV| growth of an obstacle's prediction [m/s^2]
+};
+
+/// Whether `o` (its latest observed sample) is within `reach` over horizon_s (the rule above).
+/// Obstacles without an observed sample are not.
+[[nodiscard]] bool within_reach(const core::ObservedObstacle& o, const PredictionReach& reach, double horizon_s);
+
 /// Names of the model's folder files (written by `uap train`).
 inline constexpr const char* kModelFile = "model.yaml";
 
@@ -60,10 +79,17 @@ class NetworkPredictor final : public core::Predictor {
   [[nodiscard]] core::PredictionSet predict(const std::vector<core::ObservedObstacle>& observed, double t0_s,
                                             int horizon_steps, double dt_s) override;
 
+  /// From the next predict() on, obstacles outside `reach` are left out of the PredictionSet (they
+  /// still appear in the others' social grids, so the others' predictions do not change);
+  /// std::nullopt (the default) predicts every obstacle. The caller sets it every cycle from the
+  /// ego state (see PredictionReach).
+  void set_reach(std::optional<PredictionReach> reach) { reach_ = reach; }
+
  private:
   std::shared_ptr<const Ensemble> model_;
   MapSegments map_;
   std::string name_;
+  std::optional<PredictionReach> reach_;
 };
 
 }  // namespace uap::prediction
