@@ -48,46 +48,41 @@ inline float tanh_of(float x) {
 }
 
 /// One row: h floats of each input.
-inline void gates_row(const float* __restrict a_r, const float* __restrict a_z, const float* __restrict gh_n,
-                      const float* __restrict in, const float* __restrict hp, float* __restrict hn, std::int64_t h) {
+inline void gates_row(const float* __restrict gh, const float* __restrict gi, const float* __restrict b_hn,
+                      const float* __restrict hp, float* __restrict hn, std::int64_t h) {
   for (std::int64_t j = 0; j < h; ++j) {
-    const float r = sigmoid(a_r[j]), z = sigmoid(a_z[j]);
-    const float n = tanh_of(in[j] + r * gh_n[j]);
+    const float r = sigmoid(gi[j] + gh[j]), z = sigmoid(gi[h + j] + gh[h + j]);
+    const float n = tanh_of(gi[2 * h + j] + r * (gh[2 * h + j] + b_hn[j]));
     hn[j] = n + z * (hp[j] - n);
   }
 }
 
-template <class Row>
-void all_rows(Row row, const float* g, std::int64_t g_stride, const float* gi_n, std::int64_t gi_stride,
-              const float* h_prev, float* h_next, std::int64_t rows, std::int64_t h) {
-  for (std::int64_t i = 0; i < rows; ++i) {
-    const float* a = g + i * g_stride;
-    row(a, a + h, a + 2 * h, gi_n + i * gi_stride, h_prev + i * h, h_next + i * h, h);
-  }
+__attribute__((target("avx2,fma"))) void gates_row_avx2(const float* __restrict gh, const float* __restrict gi,
+                                                          const float* __restrict b_hn, const float* __restrict hp,
+                                                          float* __restrict hn, std::int64_t h) {
+  gates_row(gh, gi, b_hn, hp, hn, h);
 }
 
-__attribute__((target("avx2,fma"))) void gates_row_avx2(const float* __restrict a_r, const float* __restrict a_z,
-                                                          const float* __restrict gh_n, const float* __restrict in,
-                                                          const float* __restrict hp, float* __restrict hn,
-                                                          std::int64_t h) {
-  gates_row(a_r, a_z, gh_n, in, hp, hn, h);
-}
-
-void gates_row_generic(const float* a_r, const float* a_z, const float* gh_n, const float* in, const float* hp, float* hn,
-                       std::int64_t h) {
-  gates_row(a_r, a_z, gh_n, in, hp, hn, h);
+void gates_row_generic(const float* gh, const float* gi, const float* b_hn, const float* hp, float* hn, std::int64_t h) {
+  gates_row(gh, gi, b_hn, hp, hn, h);
 }
 
 const bool kHasAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 
+template <class Row>
+void all_rows(Row row, const float* gh, std::int64_t gh_stride, const float* gi, std::int64_t gi_stride,
+              const float* b_hn, const float* h_prev, float* h_next, std::int64_t rows, std::int64_t h) {
+  for (std::int64_t i = 0; i < rows; ++i) row(gh + i * gh_stride, gi + i * gi_stride, b_hn, h_prev + i * h, h_next + i * h, h);
+}
+
 }  // namespace
 
-void gru_gates(const float* g, std::int64_t g_stride, const float* gi_n, std::int64_t gi_stride, const float* h_prev,
-               float* h_next, std::int64_t rows, std::int64_t h) {
+void gru_gates(const float* gh, std::int64_t gh_stride, const float* gi, std::int64_t gi_stride, const float* b_hn,
+               const float* h_prev, float* h_next, std::int64_t rows, std::int64_t h) {
   if (kHasAvx2) {
-    all_rows(gates_row_avx2, g, g_stride, gi_n, gi_stride, h_prev, h_next, rows, h);
+    all_rows(gates_row_avx2, gh, gh_stride, gi, gi_stride, b_hn, h_prev, h_next, rows, h);
   } else {
-    all_rows(gates_row_generic, g, g_stride, gi_n, gi_stride, h_prev, h_next, rows, h);
+    all_rows(gates_row_generic, gh, gh_stride, gi, gi_stride, b_hn, h_prev, h_next, rows, h);
   }
 }
 

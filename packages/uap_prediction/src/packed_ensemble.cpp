@@ -28,30 +28,32 @@ torch::Tensor stack(const std::vector<PredictionNetwork>& members, F f, bool con
   return (concatenate ? torch::cat(parts, 0) : torch::stack(parts, 0)).contiguous();
 }
 
-/// A GRU's biases folded: input bias b_ih + (b_hr, b_hz, 0) and hidden bias (0, 0, b_hn), [1, 3H].
+/// A GRU's biases folded: the input bias b_ih + (b_hr, b_hz, 0) [1, 3H] (r and z need only the sum)
+/// and b_hn [H] (it stays inside r * (W_hn h + b_hn)).
 std::pair<torch::Tensor, torch::Tensor> folded_biases(const torch::Tensor& b_ih, const torch::Tensor& b_hh, std::int64_t h) {
-  torch::Tensor bi = b_ih.clone(), bn = torch::zeros_like(b_hh);
+  torch::Tensor bi = b_ih.clone();
   bi.narrow(0, 0, 2 * h).add_(b_hh.narrow(0, 0, 2 * h));
-  bn.narrow(0, 2 * h, h).copy_(b_hh.narrow(0, 2 * h, h));
-  return {bi.unsqueeze(0), bn.unsqueeze(0)};
+  return {bi.unsqueeze(0), b_hh.narrow(0, 2 * h, h)};
 }
 
-/// Runs `steps` GRU steps over [M, rows, H] states. `gi_rz(t)`: the input part of step t with the
-/// folded biases and b_hn in the n third ([M, rows, 3H]); `gi_n(t)`: the input part of n
-/// ([M, rows, H], rows contiguous); step t's state is written to `state(t)` (rows contiguous); `h0`
-/// is the initial state. Per step: one batched product, then the gates in one pass (gru_gates).
-template <class GiRz, class GiN, class State>
-void run_gru(const torch::Tensor& whh, std::int64_t steps, const torch::Tensor& h0, GiRz gi_rz, GiN gi_n, State state) {
+/// Runs `steps` GRU steps over [M, rows, H] states. `gi(t)`: step t's input projection with the
+/// folded biases ([M, rows, 3H], rows contiguous); `b_hn`: [M, H]; step t's state is written to
+/// `state(t)` (rows contiguous); `h0` is the initial state. Per step: one batched product W_hh h,
+/// then the gates in one pass (gru_gates).
+template <class Gi, class State>
+void run_gru(const torch::Tensor& whh, const torch::Tensor& b_hn, std::int64_t steps, const torch::Tensor& h0, Gi gi,
+             State state) {
   const std::int64_t M = h0.size(0), rows = h0.size(1), H = h0.size(2);
   torch::Tensor g = torch::empty({M, rows, 3 * H});
   torch::Tensor h = h0;
+  const float* bn = b_hn.data_ptr<float>();
   for (std::int64_t t = 0; t < steps; ++t) {
-    torch::baddbmm_out(g, gi_rz(t), h, whh);  // r, z pre-activations; W_hn h + b_hn
-    const torch::Tensor in = gi_n(t);
+    torch::bmm_out(g, h, whh);
+    const torch::Tensor in = gi(t);
     torch::Tensor next = state(t);
     for (std::int64_t m = 0; m < M; ++m) {
       gru_gates(g.data_ptr<float>() + m * g.stride(0), g.stride(1), in.data_ptr<float>() + m * in.stride(0), in.stride(1),
-                h.data_ptr<float>() + m * h.stride(0), next.data_ptr<float>() + m * next.stride(0), rows, H);
+                bn + m * H, h.data_ptr<float>() + m * h.stride(0), next.data_ptr<float>() + m * next.stride(0), rows, H);
     }
     h = next;
   }
@@ -141,11 +143,9 @@ std::vector<RawPrediction> PackedEnsemble::predict(const std::vector<AgentFeatur
   torch::Tensor x = torch::baddbmm(emb_b_, seqs.reshape({1, H * S, 3}).expand({M, H * S, 3}), emb_w_);
   torch::leaky_relu_(x, s);
   const torch::Tensor gi = torch::baddbmm(enc_bi_, x, enc_wih_).reshape({M, H, S, 3 * He});
-  const torch::Tensor gi_n = gi.narrow(3, 2 * He, He).clone();
-  gi.narrow(3, 2 * He, He).copy_(enc_bhn_.reshape({M, 1, 1, 3 * He}).narrow(3, 2 * He, He));
   torch::Tensor he_buf = torch::empty({2, M, S, He});
-  run_gru(enc_whh_, H, torch::zeros({M, S, He}), [&](std::int64_t t) { return gi.select(1, t); },
-          [&](std::int64_t t) { return gi_n.select(1, t); }, [&](std::int64_t t) { return he_buf[t % 2]; });
+  run_gru(enc_whh_, enc_bhn_, H, torch::zeros({M, S, He}), [&](std::int64_t t) { return gi.select(1, t); },
+          [&](std::int64_t t) { return he_buf[t % 2]; });
   const torch::Tensor he = he_buf[(H - 1) % 2];  // [M, S, He]
 
   // Context: dynamics, social pooling, map CNN (members as groups of one convolution).
@@ -155,18 +155,22 @@ std::vector<RawPrediction> PackedEnsemble::predict(const std::vector<AgentFeatur
   torch::Tensor grid = torch::zeros({M, B * cells, He});
   if (N > 0) grid.index_copy_(1, b.nb_index, he.narrow(1, B, N));
   grid = grid.reshape({M, B, f.grid_lon, f.grid_lat, He}).permute({1, 0, 4, 2, 3}).reshape({B, M * He, f.grid_lon, f.grid_lat});
+  // Leaky ReLU is monotone, so it commutes with max-pooling: pool first, on fewer elements.
   torch::Tensor soc = conv(grid, soc1_w_, soc1_b_, 0, M);
   torch::leaky_relu_(soc, s);
   soc = conv(soc, soc2_w_, soc2_b_, 0, M);
-  torch::leaky_relu_(soc, s);
   soc = torch::max_pool2d(soc, {2, 1}, {2, 1}, {1, 0});
+  torch::leaky_relu_(soc, s);
   soc = soc.reshape({B, M, -1}).transpose(0, 1);  // [M, B, social_flat], the flatten order of WaleNetImpl
   torch::Tensor m = conv(b.map, map1_w_, map1_b_, 1, 1);
-  m = torch::max_pool2d(torch::leaky_relu_(m, s), 2);
+  m = torch::max_pool2d(m, 2);
+  torch::leaky_relu_(m, s);
   m = conv(m, map2_w_, map2_b_, 1, M);
-  m = torch::max_pool2d(torch::leaky_relu_(m, s), 2);
+  m = torch::max_pool2d(m, 2);
+  torch::leaky_relu_(m, s);
   m = conv(m, map3_w_, map3_b_, 1, M);
-  m = torch::max_pool2d(torch::leaky_relu_(m, s), 2);
+  m = torch::max_pool2d(m, 2);
+  torch::leaky_relu_(m, s);
   m = torch::baddbmm(map_fc_b_, m.reshape({B, M, -1}).transpose(0, 1), map_fc_w_);
   torch::leaky_relu_(m, s);
   const torch::Tensor ctx = torch::cat({dyn_f, soc, m}, 2);  // [M, B, C]
@@ -177,10 +181,8 @@ std::vector<RawPrediction> PackedEnsemble::predict(const std::vector<AgentFeatur
   // only W_hh h per step, for all members x obstacles x modes in one product.
   const std::int64_t R = B * K;
   const torch::Tensor gd = (torch::baddbmm(dec_bi_, ctx, dec_wctx_).unsqueeze(2) + dec_code_.unsqueeze(1)).reshape({M, R, 3 * Hd});
-  const torch::Tensor gd_n = gd.narrow(2, 2 * Hd, Hd).clone();
-  gd.narrow(2, 2 * Hd, Hd).copy_(dec_bhn_.narrow(2, 2 * Hd, Hd));
   torch::Tensor hs = torch::empty({M, T, R, Hd});
-  run_gru(dec_whh_, T, torch::zeros({M, R, Hd}), [&](std::int64_t) { return gd; }, [&](std::int64_t) { return gd_n; },
+  run_gru(dec_whh_, dec_bhn_, T, torch::zeros({M, R, Hd}), [&](std::int64_t) { return gd; },
           [&](std::int64_t t) { return hs.select(1, t); });
 
   // Head, in place on the output layer: mu = (CV + y) * scale, sigma = floor + exp, rho = tanh * scale.

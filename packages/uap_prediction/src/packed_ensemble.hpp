@@ -24,7 +24,7 @@ class PackedEnsemble {
   // [M, in, out] products and [M, 1, out] biases (baddbmm layout).
   torch::Tensor emb_w_, emb_b_;
   torch::Tensor enc_wih_, enc_bi_;   ///< bias: b_ih + (b_hr, b_hz, 0): r and z need the sum only
-  torch::Tensor enc_whh_, enc_bhn_;  ///< b_hn stays inside r * (W_hn h + b_hn)
+  torch::Tensor enc_whh_, enc_bhn_;  ///< b_hn [M, H] stays inside r * (W_hn h + b_hn)
   torch::Tensor dyn_w_, dyn_b_;
   torch::Tensor map_fc_w_, map_fc_b_;
   torch::Tensor weights_w_, weights_b_;
