@@ -28,6 +28,9 @@ uap_add_tests(TESTS test_constant_velocity test_features test_metrics test_flops
 uap_add_tests(TESTS test_network LIBS uap_prediction ${TORCH_LIBRARIES}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/src TIMEOUT 120)
 
+# The fused GRU gates (internal header src/gru_gates.hpp).
+uap_add_tests(TESTS test_gru_gates LIBS uap_prediction INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
 uap_add_tests(TESTS test_network_predictor LIBS uap_prediction TIMEOUT 300
   DEFINITIONS UAP_PREDICTION_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models" UAP_SCENARIOS_DIR="${UAP_REPO_ROOT}/scenarios")
 

@@ -67,7 +67,13 @@ void gates_row_generic(const float* gh, const float* gi, const float* b_hn, cons
   gates_row(gh, gi, b_hn, hp, hn, h);
 }
 
-const bool kHasAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+bool has_avx2_fma() {
+  static const bool has = [] {
+    __builtin_cpu_init();  // needed when the first call comes from a static initialiser
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  }();
+  return has;
+}
 
 template <class Row>
 void all_rows(Row row, const float* gh, std::int64_t gh_stride, const float* gi, std::int64_t gi_stride,
@@ -79,7 +85,7 @@ void all_rows(Row row, const float* gh, std::int64_t gh_stride, const float* gi,
 
 void gru_gates(const float* gh, std::int64_t gh_stride, const float* gi, std::int64_t gi_stride, const float* b_hn,
                const float* h_prev, float* h_next, std::int64_t rows, std::int64_t h) {
-  if (kHasAvx2) {
+  if (has_avx2_fma()) {
     all_rows(gates_row_avx2, gh, gh_stride, gi, gi_stride, b_hn, h_prev, h_next, rows, h);
   } else {
     all_rows(gates_row_generic, gh, gh_stride, gi, gi_stride, b_hn, h_prev, h_next, rows, h);
