@@ -277,7 +277,7 @@ TEST(Methods, AProblemWithoutAGoalStateIsSkippedWithTheReason) {
 // Session 13: DEU_Test-1_1_T-1 has a parked car 33 m ahead of an ego at 20 m/s and the goal lanelet
 // beyond it in the window 3.5-4 s. Every lateral row reached its offset only at the 3 s horizon, so
 // no candidate at speed cleared the car and the ego braked to 8 m/s (timeout). The short lateral
-// rows (goal_directed: 8 rows at 1.5 s) swerve in time.
+// rows (goal_directed: 4 rows at 1.5 s) swerve in time.
 TEST(Methods, AParkedCarAheadIsPassedAtSpeedWithTheShortLateralRows) {
   const fs::path file = fs::path(UAP_REPO_ROOT) / "../shared/scenarios/commonroad/DEU_Test-1_1_T-1.xml";
   if (!fs::exists(file)) GTEST_SKIP() << file << " (../shared) is not here";

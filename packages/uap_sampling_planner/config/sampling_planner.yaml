@@ -16,7 +16,7 @@ sampling_planner:
     position_targets: 0             # goal_directed: quintic s(t) to points inside the goal area with the goal's speed
     goal_lateral_target: false      # goal_directed: one more lateral end offset, the goal's
     goal_heading_target: false      # one more lateral row: the goal's offset, reached at the goal with a heading inside its orientation interval
-    short_lateral_offsets: 0        # goal_directed (8): lateral rows reaching their offset at short_lateral_time_s, evenly spaced in [lateral_min_m, lateral_max_m]
+    short_lateral_offsets: 0        # goal_directed (4): lateral rows reaching their offset at short_lateral_time_s, evenly spaced in [lateral_min_m, lateral_max_m]
     short_lateral_time_s: 1.5       # [s], in [dt_s, horizon_s]
   emergency:
     enabled: true                   # add the emergency set (braking + accelerating)

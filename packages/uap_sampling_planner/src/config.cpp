@@ -135,7 +135,7 @@ SamplingPlannerConfig sampling_planner_preset(std::string_view name) {
     c.sampling.position_targets = 3;
     c.sampling.goal_lateral_target = true;
     c.sampling.goal_heading_target = true;
-    c.sampling.short_lateral_offsets = 8;
+    c.sampling.short_lateral_offsets = 4;
     c.cost.desired_speed = DesiredSpeedModel::arrive_in_window;
     return c;
   }
