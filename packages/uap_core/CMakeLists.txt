@@ -30,10 +30,13 @@ uap_install_package(TARGETS uap_core
   SHARE config)
 
 uap_add_tests(TESTS test_geometry test_occupancy test_collision test_reference_path test_contracts test_atomic_file
-                    test_goal test_progress test_parallel
+                    test_goal test_progress test_parallel test_yaml_file
   LIBS uap_core)
 # the CGAL-vs-FCL agreement test needs CGAL directly (and skips UBSan's vptr check, as occupancy.cpp)
 if(BUILD_TESTING)
+  # yaml_file.hpp is header-only: uap_core does not link yaml-cpp, the packages that include it do
+  find_package(yaml-cpp REQUIRED)
+  target_link_libraries(test_yaml_file PRIVATE yaml-cpp)
   target_link_libraries(test_collision PRIVATE CGAL::CGAL)
   target_compile_options(test_collision PRIVATE -fno-sanitize=vptr)
 endif()

@@ -11,6 +11,7 @@
   <depend>cgal</depend>
   <depend>fcl</depend>
   <test_depend>gtest</test_depend>
+  <test_depend>yaml-cpp</test_depend>
   <export>
     <build_type>cmake</build_type>
   </export>

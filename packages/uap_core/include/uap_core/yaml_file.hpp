@@ -21,10 +21,15 @@ namespace uap::core {
 }
 
 /// The file's top-level `key`, which must be a map. Throws std::runtime_error as load_yaml_file, or
-/// "<file>: no '<key>' map".
+/// "<file>: no '<key>' map", or "<file>: the top level is ..., not a map with '<key>'".
 [[nodiscard]] inline YAML::Node load_yaml_map(const std::filesystem::path& file, const std::string& key,
                                               const std::string& what) {
   const YAML::Node root = load_yaml_file(file, what);
+  // yaml-cpp's operator[] on a scalar or a list throws its own message, without the file (fuzzing).
+  if (root.IsScalar() || root.IsSequence()) {
+    throw std::runtime_error(file.string() + ": the top level is " + (root.IsScalar() ? "plain text" : "a list") +
+                             ", not a map with '" + key + "'" + (what.empty() ? "" : " (" + what + ")"));
+  }
   YAML::Node map = root[key];
   if (!map || !map.IsMap()) throw std::runtime_error(file.string() + ": no '" + key + "' map");
   return map;
