@@ -59,6 +59,15 @@ struct Ctx {
   }
 };
 
+// A map key as text. A null, list or map key would otherwise end in yaml-cpp's "bad conversion",
+// which names neither the file nor the key (found by fuzz_model_config).
+std::string key_text(const YAML::Node& key, const std::string& where, const Ctx& c) {
+  if (!key.IsScalar()) {
+    c.fail(where, "line " + std::to_string(key.Mark().line + 1) + ": a key that is empty, a list or a map (keys are plain names)");
+  }
+  return key.Scalar();
+}
+
 template <class T>
 T get(const YAML::Node& n, const std::string& key, const Ctx& c) {
   try {
@@ -70,7 +79,7 @@ T get(const YAML::Node& n, const std::string& key, const Ctx& c) {
 
 void read_features(const YAML::Node& n, FeatureConfig& f, const Ctx& c) {
   for (const auto& kv : n) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = key_text(kv.first, "features", c);
     const std::string key = "features." + k;
     if (k == "history_steps") f.history_steps = get<int>(kv.second, key, c);
     else if (k == "future_steps") f.future_steps = get<int>(kv.second, key, c);
@@ -87,7 +96,7 @@ void read_features(const YAML::Node& n, FeatureConfig& f, const Ctx& c) {
 
 void read_sampling(const YAML::Node& n, DatasetConfig& d, const std::string& prefix, const Ctx& c) {
   for (const auto& kv : n) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = key_text(kv.first, prefix.substr(0, prefix.size() - 1), c);
     const std::string key = prefix + k;
     if (k == "stride_steps") d.stride_steps = get<int>(kv.second, key, c);
     else if (k == "min_history_steps") d.min_history_steps = get<int>(kv.second, key, c);
@@ -110,7 +119,7 @@ ModelConfig parse_model_config(const std::string& yaml, const std::string& file)
   if (!root.IsMap()) throw std::runtime_error(file + ": expected a map at the top level");
   ModelConfig m;
   for (const auto& top : root) {
-    const std::string section = top.first.as<std::string>();
+    const std::string section = key_text(top.first, "(top level)", c);
     const YAML::Node& n = top.second;
     if (section == "name") {
       m.name = get<std::string>(n, "name", c);
@@ -119,7 +128,7 @@ ModelConfig parse_model_config(const std::string& yaml, const std::string& file)
     if (section == "members" || section == "metrics" || section == "produced_by") continue;  // written by training
     if (!n.IsMap()) c.fail(section, "expected a map");
     for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = key_text(kv.first, section, c);
       const std::string key = section + "." + k;
       const YAML::Node& v = kv.second;
       if (section == "network") {
