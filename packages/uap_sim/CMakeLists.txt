@@ -29,7 +29,7 @@ uap_install_package(TARGETS uap_sim
   DEPENDENCIES uap_core uap_scenario uap_prediction uap_risk uap_sampling_planner uap_refiner uap_generator yaml-cpp
   SHARE config)
 
-uap_add_tests(TESTS test_simulator test_perception test_witness LIBS uap_sim
+uap_add_tests(TESTS test_simulator test_perception test_witness test_methods LIBS uap_sim
   DEFINITIONS UAP_REPO_ROOT="${UAP_REPO_ROOT}" TIMEOUT 600)
 
 uap_add_benchmark(bench_sim LIBS uap_sim)

@@ -198,12 +198,21 @@ MethodRegistry MethodRegistry::load(const std::filesystem::path& file) {
   MethodRegistry reg;
   reg.file_ = file;
   const YAML::Node methods = core::load_yaml_map(file, "methods", "methods");
+  // A null, list or map key would otherwise end in yaml-cpp's "bad conversion", which names neither
+  // the file nor the method (found by fuzz_method_file).
+  const auto key_text = [&](const YAML::Node& key, const std::string& where) {
+    if (!key.IsScalar()) {
+      throw std::runtime_error(file.string() + ": " + where + ": line " + std::to_string(key.Mark().line + 1) +
+                               ": a key that is empty, a list or a map (keys are plain names)");
+    }
+    return key.Scalar();
+  };
   for (const auto& kv : methods) {
     MethodSpec m;
-    m.name = kv.first.as<std::string>();
+    m.name = key_text(kv.first, "methods");
     if (!kv.second.IsMap()) throw std::runtime_error(file.string() + ": method '" + m.name + "' is not a map");
     for (const auto& f : kv.second) {
-      const std::string key = f.first.as<std::string>();
+      const std::string key = key_text(f.first, "method '" + m.name + "'");
       try {
         if (key == "planner") m.planner = f.second.as<std::string>();
         else if (key == "planner_fixed") m.planner_fixed = f.second.as<bool>();
