@@ -334,9 +334,17 @@ ExperimentPlan read_experiment_plan(const fs::path& file) {
       if (std::find(presets.begin(), presets.end(), c.perception) == presets.end()) {
         bad(file, where + ".perception", "unknown perception preset '" + c.perception + "'");
       }
-      for (const auto& m : c.methods) (void)methods.spec(m);
-      if (!c.succeeds.empty()) (void)methods.spec(c.succeeds);
-      for (const auto& m : c.fails) (void)methods.spec(m);
+      // spec's message names the methods file only: say which plan and case asked (found by fuzz_experiment_plan)
+      const auto known = [&](const std::string& method, const std::string& key) {
+        try {
+          (void)methods.spec(method);
+        } catch (const std::invalid_argument& e) {
+          bad(file, where + "." + key, e.what());
+        }
+      };
+      for (const auto& m : c.methods) known(m, "methods");
+      if (!c.succeeds.empty()) known(c.succeeds, "select.succeeds");
+      for (const auto& m : c.fails) known(m, "select.fails");
       plan.cases.push_back(c);
     }
   }

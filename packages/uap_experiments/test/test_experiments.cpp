@@ -86,6 +86,13 @@ TEST(Experiments, RefusesBadPlansNamingTheEntry) {
   refused(t + "  cases:\n    - {name: c, suite: gen, scenario: X, select: {succeeds: cv, fails: [cv]}, methods: [cv]}\n",
           "cases.c: needs exactly one");
   refused(t + "  cases:\n    - {name: c, suite: gen, scenario: X, methods: [no_such_method]}\n", "no_such_method");
+  // Found by fuzz_experiment_plan: an unknown method of a case was reported against the methods
+  // file only ("methods.yaml: unknown method '4 non_uap'"), not the plan and case that named it.
+  const std::string plan_file = (dir / "plan.yaml").string();
+  refused(t + "  cases:\n    - {name: c, suite: gen, scenario: X, methods: ['4 non_uap']}\n",
+          plan_file + ": cases.c.methods: " + methods_file().string() + ": unknown method '4 non_uap'");
+  refused(t + "  cases:\n    - {name: c, suite: gen, select: {succeeds: cv, fails: [nope]}, methods: [cv]}\n",
+          plan_file + ": cases.c.select.fails: ");
   refused(t + "  cases:\n    - {name: c, suite: gen, scenario: X, perception: fog, methods: [cv]}\n",
           "cases.c.perception: unknown perception preset 'fog'");
   refused(t + "  prediction: {models: [nowhere], suites: [{suite: gen}]}\n", "prediction.models");
