@@ -139,9 +139,12 @@ uap_msgs::ObstaclePrediction to_msg(const core::ObstaclePrediction& p) {
 
 core::ObstaclePrediction from_msg(const uap_msgs::ObstaclePrediction& m) {
   const std::string where = "PredictionSet: obstacle " + std::to_string(m.obstacle_id());
-  if (m.members() < 0 || m.modes() < 0 || m.steps() < 0) {
-    throw MessageError(where + ": negative size (members " + std::to_string(m.members()) + ", modes " +
-                       std::to_string(m.modes()) + ", steps " + std::to_string(m.steps()) + ")");
+  // The sizes ObstaclePrediction accepts; checked here so that a peer's zero gives MessageError, not
+  // the constructor's std::invalid_argument (found by fuzz_dds_convert).
+  if (m.members() < 1 || m.modes() < 1 || m.steps() < 0) {
+    throw MessageError(where + ": bad size (members " + std::to_string(m.members()) + ", modes " +
+                       std::to_string(m.modes()) + ", steps " + std::to_string(m.steps()) +
+                       "; needs members >= 1, modes >= 1, steps >= 0)");
   }
   const std::size_t mk = static_cast<std::size_t>(m.members()) * static_cast<std::size_t>(m.modes());
   if (m.weights().size() != mk) {

@@ -6,10 +6,13 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace uap::dds {
 namespace {
@@ -209,6 +212,41 @@ TEST(Convert, MalformedMessagesNameTheField) {
   uap_msgs::Observation o = to_msg(CycleInput{});
   o.dt_s(0.0);
   EXPECT_NE(error_of([&] { (void)from_msg(o); }).find("dt_s"), std::string::npos);
+}
+
+// Found by fuzz_dds_convert (fuzz/README.md): a PredictionSet whose obstacle has 0 modes (or 0
+// members: no weights and no Gaussians expected, so the size checks passed) made the
+// ObstaclePrediction constructor throw std::invalid_argument out of from_msg, which the nodes do
+// not expect from a peer's message. The minimised CDR payload (big-endian), as DDS hands it over:
+TEST(Convert, ZeroModesOrMembersIsAMessageError) {
+  const std::vector<unsigned char> bytes = {
+      0x00, 0x00, 0x01, 0x00, 0x00, 0x03, 0x00, 0x00, 0x00, 0x03, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00,
+      0x03, 0x00, 0x00, 0x00, 0x03, 0x00, 0x00, 0x00, 0x33, 0x33, 0x33, 0x33, 0x33, 0x33, 0xd3, 0x3f,
+      0x9a, 0x99, 0x99, 0x96, 0x99, 0x99, 0xb9, 0x3f, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+      0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x9a, 0x99, 0x00,
+      0x99, 0x99, 0x99, 0x99, 0xb9, 0x3f, 0x00, 0x00, 0x00, 0x32, 0x00, 0x00, 0x40, 0x00, 0x00, 0x00,
+      0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x3f, 0x00, 0x00, 0x00,
+      0x32, 0x00, 0x00, 0x00, 0x40, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,
+      0x00, 0x00, 0x00, 0x00,
+  };
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::copy(bytes.begin(), bytes.end(), payload.data);
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  uap_msgs::PredictionSetPubSubType type;
+  uap_msgs::PredictionSet m;
+  ASSERT_TRUE(type.deserialize(&payload, &m));
+  ASSERT_EQ(m.obstacles().size(), 1u);
+  EXPECT_EQ(m.obstacles()[0].members(), 1 << 30);
+  EXPECT_EQ(m.obstacles()[0].modes(), 0);
+  const std::string e = error_of([&] { (void)from_msg(m); });
+  EXPECT_NE(e.find("PredictionSet: obstacle 0: bad size (members 1073741824, modes 0, steps 0; needs members >= 1"),
+            std::string::npos) << e;
+
+  // the same for zero members (the fuzzer's first, unminimised input), built directly
+  uap_msgs::PredictionSet z;
+  z.obstacles().resize(1);
+  z.obstacles()[0].modes(224);
+  EXPECT_NE(error_of([&] { (void)from_msg(z); }).find("(members 0, modes 224, steps 0; needs"), std::string::npos);
 }
 
 }  // namespace
