@@ -57,5 +57,17 @@ TEST(YamlFile, MissingKeyAndBrokenYamlNameTheFile) {
   EXPECT_NE(e.find(broken.string() + ": cannot read methods"), std::string::npos) << e;
 }
 
+// Found by fuzz_experiment_plan: a folder (an empty `methods_file` or `base`) reached yaml-cpp,
+// whose read threw libstdc++'s bare "basic_filebuf::underflow error reading the file".
+TEST(YamlFile, AFolderNamesTheFile) {
+  const auto dir = write_file("x.yaml", "").parent_path();
+  try {
+    (void)load_yaml_file(dir, "methods");
+    ADD_FAILURE() << "a folder was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), dir.string() + ": cannot read methods: is a folder, not a YAML file");
+  }
+}
+
 }  // namespace
 }  // namespace uap::core

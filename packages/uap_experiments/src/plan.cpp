@@ -116,10 +116,18 @@ YAML::Node load_plan_yaml(const fs::path& file, int depth) {
   const YAML::Node base = root["base"];
   if (!base) return root;
   if (depth >= 4) bad(file, "base", "plans based on plans more than 4 deep (a cycle?)");
-  const fs::path base_file = file.parent_path() / base.as<std::string>();
+  const std::string base_name = base.IsScalar() ? base.Scalar() : "";
+  const fs::path base_file = file.parent_path() / base_name;
+  std::error_code ec;
+  // An empty name (`base: !x`, found by fuzz_experiment_plan) names the folder, which yaml-cpp reads
+  // into a bare "basic_filebuf::underflow error": check that the base is a file first.
+  if (base_name.empty() || !fs::is_regular_file(base_file, ec)) {
+    bad(file, "base", "'" + base_name + "' is not a plan file in " +
+                          (file.parent_path().empty() ? std::string("this folder") : file.parent_path().string()));
+  }
   if (base_file.parent_path().lexically_normal() != file.parent_path().lexically_normal()) {
     // relative paths inside a plan are read against the file given on the command line
-    bad(file, "base", "must name a plan in the same folder, got " + base.as<std::string>());
+    bad(file, "base", "must name a plan in the same folder, got " + base_name);
   }
   YAML::Node merged;
   merged["experiments"] = overlay(load_plan_yaml(base_file, depth + 1)["experiments"], root["experiments"]);

@@ -143,6 +143,18 @@ TEST(Experiments, ABasedPlanOverridesOnlyWhatItNames) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("experiments.lattice"), std::string::npos) << e.what();
   }
+  // Found by fuzz_experiment_plan: `base: !aper.yaml` (a tag, so an empty name) named the folder,
+  // and reading it threw a bare "basic_filebuf::underflow error" without the plan's name.
+  for (const char* b : {"!aper.yaml", "''", "missing.yaml"}) {
+    std::ofstream(dir / "bad_base.yaml") << "base: " << b << "\nexperiments:\n  lattice: paper\n";
+    try {
+      (void)experiments::load_experiment_plan(dir / "bad_base.yaml");
+      ADD_FAILURE() << "base: " << b << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind((dir / "bad_base.yaml").string() + ": base: '", 0), 0u) << e.what();
+      EXPECT_NE(std::string(e.what()).find("' is not a plan file in " + dir.string()), std::string::npos) << e.what();
+    }
+  }
   // The paper's plan pins the paper's lattice for its tables.
   EXPECT_EQ(experiments::load_experiment_plan(fs::path(UAP_REPO_ROOT) / "scenarios/experiments/paper.yaml").lattice, "paper");
   std::ofstream(dir / "bad.yaml") << "base: plan.yaml\nexperiments:\n  suites:\n    gen: {every: 0}\n";

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <ios>
 #include <stdexcept>
 #include <string>
 
@@ -13,10 +14,17 @@ namespace uap::core {
 
 /// The parsed file. Throws std::runtime_error "<file>: cannot read[ <what>]: <parser message>".
 [[nodiscard]] inline YAML::Node load_yaml_file(const std::filesystem::path& file, const std::string& what) {
+  const std::string reading = file.string() + ": cannot read" + (what.empty() ? "" : " " + what) + ": ";
+  std::error_code ec;
+  // A folder opens as a stream whose first read fails with libstdc++'s bare
+  // "basic_filebuf::underflow error reading the file: Is a directory" (found by fuzzing).
+  if (std::filesystem::is_directory(file, ec)) throw std::runtime_error(reading + "is a folder, not a YAML file");
   try {
     return YAML::LoadFile(file.string());
   } catch (const YAML::Exception& e) {
-    throw std::runtime_error(file.string() + ": cannot read" + (what.empty() ? "" : " " + what) + ": " + e.what());
+    throw std::runtime_error(reading + e.what());
+  } catch (const std::ios_base::failure& e) {
+    throw std::runtime_error(reading + e.what());
   }
 }
 
