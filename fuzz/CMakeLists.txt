@@ -32,7 +32,7 @@ add_link_options(${SANITIZE} -fuse-ld=lld)
 add_compile_options(-ffunction-sections -fdata-sections)
 add_link_options(-Wl,--gc-sections)
 
-# Package sources, by what they need (no CGAL, FCL, LibTorch, Ipopt or Fast DDS).
+# Package sources, by what they need (no CGAL, LibTorch, Ipopt or Fast DDS; FCL for the risk checks).
 set(CORE_SOURCES ${PKG}/uap_core/src/geometry.cpp ${PKG}/uap_core/src/contracts.cpp ${PKG}/uap_core/src/goal.cpp)
 set(INCLUDES ${PKG}/uap_core/include ${PKG}/uap_scenario/include ${PKG}/uap_risk/include
              ${PKG}/uap_prediction/include ${PKG}/uap_sim/include ${PKG}/uap_sampling_planner/include
