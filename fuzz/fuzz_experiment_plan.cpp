@@ -4,9 +4,8 @@
 // holds the shipped scenarios/experiments/*.yaml (what a plan's base and methods file name).
 // Documented errors: std::invalid_argument naming the plan (and std::runtime_error of the methods
 // file it names); anything else, or a message that names no file, is a bug.
+#include "tmpfs_folder.hpp"
 #include "uap_experiments/experiments.hpp"
-
-#include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -22,11 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path make_folder() {
-  std::error_code ec;
-  const fs::path shm("/dev/shm");
-  const fs::path dir = (fs::is_directory(shm, ec) ? shm : fs::temp_directory_path()) /
-                       ("uap_fuzz_experiment_plan_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = uap::fuzz::tmpfs_folder("uap_fuzz_experiment_plan_");
   for (const auto& e : fs::directory_iterator(fs::path(UAP_FUZZ_REPO_ROOT) / "scenarios" / "experiments")) {
     if (e.path().extension() == ".yaml") fs::copy_file(e.path(), dir / e.path().filename(), fs::copy_options::overwrite_existing);
   }
@@ -34,12 +29,13 @@ fs::path make_folder() {
 }
 
 const fs::path& folder() {
-  static const fs::path dir = [] {
-    const fs::path d = make_folder();
+  // Never destroyed: the atexit handler runs after the statics' destructors.
+  static const fs::path* const dir = [] {
+    const auto* d = new fs::path(make_folder());
     std::atexit([] { fs::remove_all(folder()); });
     return d;
   }();
-  return dir;
+  return *dir;
 }
 
 void check_names_a_file(const std::exception& e) {

@@ -2,9 +2,8 @@
 // spec by name. load reads a file only, so each input goes to one file on tmpfs (/dev/shm when
 // present). The documented error is std::runtime_error naming the file (spec: invalid_argument);
 // anything else, or a message without the file's name, is a bug.
+#include "tmpfs_folder.hpp"
 #include "uap_sim/methods.hpp"
-
-#include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -17,23 +16,14 @@
 
 namespace {
 
-std::filesystem::path input_file() {
-  std::error_code ec;
-  const std::filesystem::path shm("/dev/shm");
-  const std::filesystem::path dir =
-      (std::filesystem::is_directory(shm, ec) ? shm : std::filesystem::temp_directory_path()) /
-      ("uap_fuzz_method_file_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return dir / "methods.yaml";
-}
-
 const std::filesystem::path& file() {
-  static const std::filesystem::path f = [] {
-    const std::filesystem::path p = input_file();
-    std::atexit([] { std::filesystem::remove_all(input_file().parent_path()); });
+  // Never destroyed: the atexit handler runs after the statics' destructors.
+  static const std::filesystem::path* const f = [] {
+    const auto* p = new std::filesystem::path(uap::fuzz::tmpfs_folder("uap_fuzz_method_file_") / "methods.yaml");
+    std::atexit([] { std::filesystem::remove_all(file().parent_path()); });
     return p;
   }();
-  return f;
+  return *f;
 }
 
 void check_names_file(const std::exception& e) {
