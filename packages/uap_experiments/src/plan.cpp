@@ -116,10 +116,18 @@ YAML::Node load_plan_yaml(const fs::path& file, int depth) {
   const YAML::Node base = root["base"];
   if (!base) return root;
   if (depth >= 4) bad(file, "base", "plans based on plans more than 4 deep (a cycle?)");
-  const fs::path base_file = file.parent_path() / base.as<std::string>();
+  const std::string base_name = base.IsScalar() ? base.Scalar() : "";
+  const fs::path base_file = file.parent_path() / base_name;
+  std::error_code ec;
+  // An empty name (`base: !x`, found by fuzz_experiment_plan) names the folder, which yaml-cpp reads
+  // into a bare "basic_filebuf::underflow error": check that the base is a file first.
+  if (base_name.empty() || !fs::is_regular_file(base_file, ec)) {
+    bad(file, "base", "'" + base_name + "' is not a plan file in " +
+                          (file.parent_path().empty() ? std::string("this folder") : file.parent_path().string()));
+  }
   if (base_file.parent_path().lexically_normal() != file.parent_path().lexically_normal()) {
     // relative paths inside a plan are read against the file given on the command line
-    bad(file, "base", "must name a plan in the same folder, got " + base.as<std::string>());
+    bad(file, "base", "must name a plan in the same folder, got " + base_name);
   }
   YAML::Node merged;
   merged["experiments"] = overlay(load_plan_yaml(base_file, depth + 1)["experiments"], root["experiments"]);
@@ -334,9 +342,17 @@ ExperimentPlan read_experiment_plan(const fs::path& file) {
       if (std::find(presets.begin(), presets.end(), c.perception) == presets.end()) {
         bad(file, where + ".perception", "unknown perception preset '" + c.perception + "'");
       }
-      for (const auto& m : c.methods) (void)methods.spec(m);
-      if (!c.succeeds.empty()) (void)methods.spec(c.succeeds);
-      for (const auto& m : c.fails) (void)methods.spec(m);
+      // spec's message names the methods file only: say which plan and case asked (found by fuzz_experiment_plan)
+      const auto known = [&](const std::string& method, const std::string& key) {
+        try {
+          (void)methods.spec(method);
+        } catch (const std::invalid_argument& e) {
+          bad(file, where + "." + key, e.what());
+        }
+      };
+      for (const auto& m : c.methods) known(m, "methods");
+      if (!c.succeeds.empty()) known(c.succeeds, "select.succeeds");
+      for (const auto& m : c.fails) known(m, "select.fails");
       plan.cases.push_back(c);
     }
   }

@@ -86,6 +86,13 @@ TEST(Experiments, RefusesBadPlansNamingTheEntry) {
   refused(t + "  cases:\n    - {name: c, suite: gen, scenario: X, select: {succeeds: cv, fails: [cv]}, methods: [cv]}\n",
           "cases.c: needs exactly one");
   refused(t + "  cases:\n    - {name: c, suite: gen, scenario: X, methods: [no_such_method]}\n", "no_such_method");
+  // Found by fuzz_experiment_plan: an unknown method of a case was reported against the methods
+  // file only ("methods.yaml: unknown method '4 non_uap'"), not the plan and case that named it.
+  const std::string plan_file = (dir / "plan.yaml").string();
+  refused(t + "  cases:\n    - {name: c, suite: gen, scenario: X, methods: ['4 non_uap']}\n",
+          plan_file + ": cases.c.methods: " + methods_file().string() + ": unknown method '4 non_uap'");
+  refused(t + "  cases:\n    - {name: c, suite: gen, select: {succeeds: cv, fails: [nope]}, methods: [cv]}\n",
+          plan_file + ": cases.c.select.fails: ");
   refused(t + "  cases:\n    - {name: c, suite: gen, scenario: X, perception: fog, methods: [cv]}\n",
           "cases.c.perception: unknown perception preset 'fog'");
   refused(t + "  prediction: {models: [nowhere], suites: [{suite: gen}]}\n", "prediction.models");
@@ -135,6 +142,18 @@ TEST(Experiments, ABasedPlanOverridesOnlyWhatItNames) {
     ADD_FAILURE() << "lattice: spiral accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("experiments.lattice"), std::string::npos) << e.what();
+  }
+  // Found by fuzz_experiment_plan: `base: !aper.yaml` (a tag, so an empty name) named the folder,
+  // and reading it threw a bare "basic_filebuf::underflow error" without the plan's name.
+  for (const char* b : {"!aper.yaml", "''", "missing.yaml"}) {
+    std::ofstream(dir / "bad_base.yaml") << "base: " << b << "\nexperiments:\n  lattice: paper\n";
+    try {
+      (void)experiments::load_experiment_plan(dir / "bad_base.yaml");
+      ADD_FAILURE() << "base: " << b << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind((dir / "bad_base.yaml").string() + ": base: '", 0), 0u) << e.what();
+      EXPECT_NE(std::string(e.what()).find("' is not a plan file in " + dir.string()), std::string::npos) << e.what();
+    }
   }
   // The paper's plan pins the paper's lattice for its tables.
   EXPECT_EQ(experiments::load_experiment_plan(fs::path(UAP_REPO_ROOT) / "scenarios/experiments/paper.yaml").lattice, "paper");
