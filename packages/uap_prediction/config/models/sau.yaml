@@ -25,9 +25,9 @@ network:
     map_ahead_m: 36.0
     position_scale_m: 10.0
 data:
-  scenarios: /tmp/uap_prediction_data
+  scenarios: out/uap_prediction_data
   generator_seed: 1
-  generator_command: uap generate --out /tmp/uap_prediction_data --preset paper --seed 1 --jobs 2
+  generator_command: uap generate --out out/uap_prediction_data --preset paper --seed 1 --jobs 2
   hold_out_rare: false
   train:
     stride_steps: 10

@@ -23,9 +23,9 @@ network:
     map_ahead_m: 36
     position_scale_m: 10
 data:
-  scenarios: /tmp/uap_prediction_data
+  scenarios: out/uap_prediction_data
   generator_seed: 1
-  generator_command: uap generate --out /tmp/uap_prediction_data --preset paper --seed 1 --jobs 2
+  generator_command: uap generate --out out/uap_prediction_data --preset paper --seed 1 --jobs 2
   hold_out_rare: false
   train:
     stride_steps: 10
@@ -54,4 +54,4 @@ produced_by:
   config: /work/main/packages/uap_prediction/config/models/deterministic.yaml
   data: /tmp/uap_prediction_data
   generator_seed: 1
-  generator_command: uap generate --out /tmp/uap_prediction_data --preset paper --seed 1 --jobs 2
+  generator_command: uap generate --out out/uap_prediction_data --preset paper --seed 1 --jobs 2

@@ -23,9 +23,9 @@ network:
     map_ahead_m: 36
     position_scale_m: 10
 data:
-  scenarios: /tmp/uap_prediction_data
+  scenarios: out/uap_prediction_data
   generator_seed: 1
-  generator_command: uap generate --out /tmp/uap_prediction_data --preset paper --seed 1 --jobs 2
+  generator_command: uap generate --out out/uap_prediction_data --preset paper --seed 1 --jobs 2
   hold_out_rare: false
   train:
     stride_steps: 10
@@ -54,7 +54,7 @@ produced_by:
   config: /work/main/packages/uap_prediction/config/models/sau_lau_spt.yaml
   data: /tmp/uap_prediction_data
   generator_seed: 1
-  generator_command: uap generate --out /tmp/uap_prediction_data --preset paper --seed 1 --jobs 2
+  generator_command: uap generate --out out/uap_prediction_data --preset paper --seed 1 --jobs 2
 calibration:
   sigma_scale: 0.88
   fitted_on: /tmp/uap_prediction_data:validation
