@@ -16,7 +16,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
+#include <map>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 
 namespace uap::sim {
@@ -26,6 +28,10 @@ struct Registries {
   std::map<std::string, PlannerFactory> planners;
   std::map<std::string, PredictorFactory> predictors;
   std::map<std::string, RiskFactory> risks;
+  /// The parameter keys some factory reads (a key of a methods-file entry that is none of these
+  /// and not a field of MethodSpec is a misspelling, refused by MethodRegistry::load).
+  std::set<std::string> parameter_keys{"planner_config", "refiner_config", "risk_config", "lattice", "model",
+                                       "members", "covariance", "oracle_variance_m2"};
 };
 
 std::unique_ptr<core::TrajectoryPlanner> make_solution_replay(const MethodSpec& spec, const MethodContext& ctx) {
@@ -187,12 +193,23 @@ void register_predictor(const std::string& type, PredictorFactory factory) {
   registries().predictors[type] = std::move(factory);
 }
 void register_risk_model(const std::string& type, RiskFactory factory) { registries().risks[type] = std::move(factory); }
+void register_method_parameter(const std::string& key) { registries().parameter_keys.insert(key); }
 
 std::vector<std::string> planner_types() {
   std::vector<std::string> out;
   for (const auto& kv : registries().planners) out.push_back(kv.first);
   return out;
 }
+
+namespace {
+
+std::string unknown_key_message(const std::string& key) {
+  std::string known = "planner, planner_fixed, predictor, risk, description";
+  for (const auto& k : registries().parameter_keys) known += ", " + k;
+  return "unknown key (known: " + known + ")";
+}
+
+}  // namespace
 
 MethodRegistry MethodRegistry::load(const std::filesystem::path& file) {
   MethodRegistry reg;
@@ -219,6 +236,7 @@ MethodRegistry MethodRegistry::load(const std::filesystem::path& file) {
         else if (key == "predictor") m.predictor = f.second.as<std::string>();
         else if (key == "risk") m.risk = f.second.as<std::string>();
         else if (key == "description") m.description = f.second.as<std::string>();
+        else if (registries().parameter_keys.count(key) == 0) throw std::runtime_error(unknown_key_message(key));
         else if (f.second.IsScalar()) m.params[key] = f.second.as<std::string>();
         else throw std::runtime_error("value is not a scalar");
       } catch (const std::exception& e) {

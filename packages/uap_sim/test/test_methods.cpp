@@ -53,5 +53,21 @@ TEST(MethodFile, AKeyThatIsNotANameNamesTheFileMethodAndLine) {
   EXPECT_EQ(e.rfind(list.string() + ": method 'cv': line 4: a key that is empty", 0), 0u) << e;
 }
 
+// A misspelt key (`risc:` for `risk:`) was taken as a factory parameter and the method ran without
+// a risk model. Now only MethodSpec's fields and the declared parameter keys are accepted.
+TEST(MethodFile, AMisspeltKeyIsRefusedWithTheKnownOnes) {
+  const auto file = write_file("misspelt.yaml", "methods:\n  cv:\n    predictor: cv\n    risc: sau\n");
+  const std::string e = error_of(file);
+  EXPECT_EQ(e.rfind(file.string() + ": method 'cv': key 'risc': unknown key (known: planner, planner_fixed, predictor, risk,", 0),
+            0u)
+      << e;
+  EXPECT_NE(e.find("planner_config"), std::string::npos) << e;
+  // A key declared by a factory registered elsewhere is accepted.
+  register_method_parameter("risc");
+  EXPECT_EQ(error_of(file), "");
+  // The shipped methods file uses only known keys.
+  EXPECT_NO_THROW((void)MethodRegistry::load(std::filesystem::path(UAP_REPO_ROOT) / "scenarios/experiments/methods.yaml"));
+}
+
 }  // namespace
 }  // namespace uap::sim

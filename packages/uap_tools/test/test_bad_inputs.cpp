@@ -316,6 +316,7 @@ TEST_F(BadInputs, MalformedMethodsFilesAreRejectedByEveryCommandThatReadsThem) {
       {"methods_wrong_type.yaml", {"method 'cv'", "key 'planner_fixed'", "line 5, column 20: bad conversion"}},
       {"methods_not_a_map.yaml", {"no 'methods' map"}},
       {"methods_nested_value.yaml", {"method 'cv'", "key 'lattice'", "value is not a scalar"}},
+      {"methods_unknown_key.yaml", {"method 'cv'", "key 'risc'", "unknown key (known: planner,"}},
       {"methods_bad_planner_config.yaml", {"planner_config_unknown_key.yaml", "unknown section 'horizon_ss'"}},
   };
   for (const auto& [file, p] : cases) {

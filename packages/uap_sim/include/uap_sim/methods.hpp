@@ -55,6 +55,11 @@ using RiskFactory = std::function<std::unique_ptr<core::RiskModel>(const MethodS
 void register_planner(const std::string& type, PlannerFactory factory);
 void register_predictor(const std::string& type, PredictorFactory factory);
 void register_risk_model(const std::string& type, RiskFactory factory);
+/// Declares a parameter key a registered factory reads from its MethodSpec::params. A methods file
+/// may use only MethodSpec's fields and the declared keys (built in: planner_config,
+/// refiner_config, risk_config, lattice, model, members, covariance, oracle_variance_m2); any other
+/// key is refused as a misspelling.
+void register_method_parameter(const std::string& key);
 [[nodiscard]] std::vector<std::string> planner_types();
 
 class MethodRegistry {
