@@ -111,14 +111,14 @@ const fs::path kShared = UAP_SHARED_SCENARIOS;
 
 INSTANTIATE_TEST_SUITE_P(
     SevenRuns, Equivalence,
-    ::testing::Values(std::pair{Case{kGenerated / "ZAM_UAPTJunction-1_1_T-1.xml", "cv", "ideal"}, 171},
-                      std::pair{Case{kGenerated / "ZAM_UAPHighway-10_1_T-1.xml", "cv", "noise_0.1"}, 172},
-                      std::pair{Case{kGenerated / "ZAM_UAPIntersection-1_1_T-1.xml", "oracle", "ideal"}, 173},
-                      std::pair{Case{kShared / "DEU_Ffb-1_1_T-1.xml", "cv", "ideal"}, 174},
-                      std::pair{Case{kShared / "ARG_Carcarana-4_5_T-1.xml", "cv", "occlusion"}, 175},
+    ::testing::Values(std::pair{Case{kGenerated / "ZAM_UAPTJunction-1_1_T-1.xml", "cv", "ideal", ""}, 171},
+                      std::pair{Case{kGenerated / "ZAM_UAPHighway-10_1_T-1.xml", "cv", "noise_0.1", ""}, 172},
+                      std::pair{Case{kGenerated / "ZAM_UAPIntersection-1_1_T-1.xml", "oracle", "ideal", ""}, 173},
+                      std::pair{Case{kShared / "DEU_Ffb-1_1_T-1.xml", "cv", "ideal", ""}, 174},
+                      std::pair{Case{kShared / "ARG_Carcarana-4_5_T-1.xml", "cv", "occlusion", ""}, 175},
                       // the comprehensive ensemble (network members in the prediction node) and the
                       // refined planner (Ipopt in the planner node)
-                      std::pair{Case{kGenerated / "ZAM_UAPTJunction-1_1_T-1.xml", "sau_lau_eu_avgr", "ideal"}, 178},
+                      std::pair{Case{kGenerated / "ZAM_UAPTJunction-1_1_T-1.xml", "sau_lau_eu_avgr", "ideal", ""}, 178},
                       std::pair{Case{kGenerated / "ZAM_UAPHighway-10_1_T-1.xml", "cv", "ideal", "refined"}, 179}),
     [](const auto& p) { return "domain" + std::to_string(p.param.second); });
 

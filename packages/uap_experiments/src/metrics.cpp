@@ -354,11 +354,10 @@ void write_paired_markdown(std::ostream& out, const std::vector<Summary>& summar
   const auto name = [&](std::size_t i) {
     return summaries[i].method + " / " + summaries[i].planner + " / " + summaries[i].perception;
   };
-  out << "\nPaired on the same scenarios (McNemar exact on success; only = scenarios where only that one succeeds; "
-         "* = p < 0.05):\n\n| A | B | pairs | only A | only B | p |\n|---|---|---|---|---|---|\n";
-  for (std::size_t i = 0; i < g; ++i) {
+  out << "\n" << kPairedTestsNote << "\n\n| A | B | pairs | only A | only B | p |\n|---|---|---|---|---|---|\n";
+  const std::size_t firsts = g > 6 ? 1 : g;  // beyond 6 groups: each against the first only
+  for (std::size_t i = 0; i < firsts; ++i) {
     for (std::size_t j = i + 1; j < g; ++j) {
-      if (g > 6 && i > 0) break;
       const PairedSuccess p = paired_success(rows[i], rows[j]);
       out << "| " << name(i) << " | " << name(j) << " | " << p.pairs << " | " << p.only_a << " | " << p.only_b << " | "
           << fmt(p.p, "%.3f") << (p.p < 0.05 ? " *" : "") << " |\n";

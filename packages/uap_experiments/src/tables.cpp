@@ -62,8 +62,7 @@ void write_paired_tests(const ExperimentTable& t, const std::string& suite, cons
     const auto b = ran.find({q.against_row, q.against_planner});
     if (a == ran.end() || b == ran.end()) continue;
     if (!header) {
-      md << "Paired on the same scenarios (McNemar exact on success; only = scenarios where only that one "
-            "succeeds; * = p < 0.05):\n\n";
+      md << kPairedTestsNote << "\n\n";
       md << "| row | planner | against | pairs | only row | only against | p |\n|---|---|---|---|---|---|---|\n";
       header = true;
     }

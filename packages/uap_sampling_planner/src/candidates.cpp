@@ -106,18 +106,20 @@ bool frenet_to_cartesian(const PathFrame& f, const core::FrenetState& fs, double
 CandidateGenerator::CandidateGenerator(const SamplingPlannerConfig& config)
     : config_(config), steps_(config.horizon_steps()) {
   config_.validate();
-  const int n = config_.sampling.lateral_offsets;
   const double lo = config_.sampling.lateral_min_m, hi = config_.sampling.lateral_max_m;
-  for (int i = 0; i < n; ++i) {
-    lateral_.push_back(n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1));
-  }
+  // n offsets evenly spaced in [lo, hi] (one: the middle).
+  const auto evenly = [&](int n, int i) {
+    return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1);
+  };
+  const int n = config_.sampling.lateral_offsets;
+  for (int i = 0; i < n; ++i) lateral_.push_back(evenly(n, i));
   if (config_.sampling.goal_lateral_target) lateral_.push_back(0.0);  // set per cycle
   heading_row_ = lateral_.size();
   if (config_.sampling.goal_heading_target) lateral_.push_back(0.0);  // set per cycle and profile
   lateral_time_.assign(lateral_.size(), std::numeric_limits<double>::quiet_NaN());
   const int m = config_.sampling.short_lateral_offsets;
   for (int i = 0; i < m; ++i) {
-    lateral_.push_back(m == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(m - 1));
+    lateral_.push_back(evenly(m, i));
     lateral_time_.push_back(config_.sampling.short_lateral_time_s);
   }
   velocities_.reserve(static_cast<std::size_t>(config_.sampling.velocity_samples + 1));

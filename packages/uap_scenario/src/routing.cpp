@@ -391,11 +391,13 @@ core::DrivableArea drivable_area(const Scenario& scenario, const core::OrientedB
       continue;
     }
     if (start != nullptr && l.predecessors.empty()) {
-      // The apron: the entry edge extruded backwards along the bounds' first directions.
-      std::vector<Vec2> left{l.left_bound[1], l.left_bound[0]}, right{l.right_bound[1], l.right_bound[0]};
-      lengthened(left, true, start->length);
-      lengthened(right, true, start->length);
-      const std::vector<Vec2> apron_left{left[1], l.left_bound[0]}, apron_right{right[1], l.right_bound[0]};
+      // The apron: the entry edge extruded backwards along the bounds' first directions (each
+      // bound's first point moved back by the footprint's length, then joined to the edge).
+      std::vector<Vec2> apron_left{l.left_bound[0], l.left_bound[1]}, apron_right{l.right_bound[0], l.right_bound[1]};
+      lengthened(apron_left, false, start->length);
+      lengthened(apron_right, false, start->length);
+      apron_left[1] = l.left_bound[0];
+      apron_right[1] = l.right_bound[0];
       if (apron_left[0] != apron_left[1] && apron_right[0] != apron_right[1]) {
         core::Polygon2 apron = core::lanelet_polygon(apron_left, apron_right);
         if (core::polygons_intersect(apron, start_polygon)) polys.push_back(std::move(apron));

@@ -203,7 +203,7 @@ std::vector<std::string> planner_types() {
 
 namespace {
 
-std::string unknown_key_message(const std::string& key) {
+std::string unknown_key_message() {
   std::string known = "planner, planner_fixed, predictor, risk, description";
   for (const auto& k : registries().parameter_keys) known += ", " + k;
   return "unknown key (known: " + known + ")";
@@ -236,7 +236,7 @@ MethodRegistry MethodRegistry::load(const std::filesystem::path& file) {
         else if (key == "predictor") m.predictor = f.second.as<std::string>();
         else if (key == "risk") m.risk = f.second.as<std::string>();
         else if (key == "description") m.description = f.second.as<std::string>();
-        else if (registries().parameter_keys.count(key) == 0) throw std::runtime_error(unknown_key_message(key));
+        else if (registries().parameter_keys.count(key) == 0) throw std::runtime_error(unknown_key_message());
         else if (f.second.IsScalar()) m.params[key] = f.second.as<std::string>();
         else throw std::runtime_error("value is not a scalar");
       } catch (const std::exception& e) {

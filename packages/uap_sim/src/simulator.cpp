@@ -85,11 +85,9 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& sc, int planning_problem_id, Si
     throw std::invalid_argument("scenario " + sc.benchmark_id + ": no planning problem " +
                                 std::to_string(planning_problem_id));
   }
-  {
-    const core::State s0 = initial_ego_state(sc, *problem_);
-    const core::OrientedBox start = core::footprint(s0, config_.vehicle.length_m, config_.vehicle.width_m);
-    fx_->drivable = scenario::drivable_area(sc, &start);
-  }
+  const core::State ego0 = initial_ego_state(sc, *problem_);
+  const core::OrientedBox ego_box = core::footprint(ego0, config_.vehicle.length_m, config_.vehicle.width_m);
+  fx_->drivable = scenario::drivable_area(sc, &ego_box);
   // Goal and route errors are kept with their message (the evaluation skips with it).
   if (problem_->goals.empty()) {
     // The format requires at least one goal state; without one, no outcome means success.
@@ -131,8 +129,6 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& sc, int planning_problem_id, Si
   const int n = limit_step_ - first_step_ + 1;
   fx_->world.assign(static_cast<std::size_t>(std::max(n, 0)), {});
   fx_->polygons.assign(fx_->world.size(), {});
-  const core::State ego0 = initial_ego_state(sc, *problem_);
-  const core::OrientedBox ego_box = core::footprint(ego0, config_.vehicle.length_m, config_.vehicle.width_m);
   for (const auto& o : sc.obstacles) {
     if (o.role != scenario::ObstacleRole::dynamic_obstacle && o.role != scenario::ObstacleRole::static_obstacle) continue;
     if (!o.initial_state) continue;

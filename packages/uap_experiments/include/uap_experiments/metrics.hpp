@@ -136,6 +136,10 @@ struct PairedSuccess {
   double p = 1.0;  ///< mcnemar_exact_p(only_a, only_b)
 };
 [[nodiscard]] PairedSuccess paired_success(const std::vector<ScenarioResult>& a, const std::vector<ScenarioResult>& b);
+/// The sentence above every table of paired tests (summary.md and the experiment tables).
+inline constexpr const char* kPairedTestsNote =
+    "Paired on the same scenarios (McNemar exact on success; only = scenarios where only that one succeeds; * = p < "
+    "0.05):";
 
 /// Rows sorted by (method, planner, perception, file): the canonical order of every output.
 void sort_results(std::vector<ScenarioResult>& results);
