@@ -11,11 +11,13 @@ namespace uap::core {
 std::string progress_line(int done, int total, double elapsed_s, int width) {
   const double f = total > 0 ? static_cast<double>(done) / total : 1.0;
   const int fill = static_cast<int>(std::round(f * width));
-  std::string bar = "[" + std::string(static_cast<std::size_t>(fill), '#') +
-                    std::string(static_cast<std::size_t>(width - fill), '.') + "]";
+  std::string bar(1, '[');  // appended, not "[" + std::string(...): GCC 12's -Wrestrict false positive
+  bar.append(static_cast<std::size_t>(fill), '#');
+  bar.append(static_cast<std::size_t>(width - fill), '.');
+  bar += ']';
   char buf[160];
   char rate[32] = "";
-  if (done > 0 && elapsed_s > 0.0) {
+  if (done > 0 && elapsed_s >= 0.5) {  // a rate over less than half a second says nothing
     const double r = done / elapsed_s;
     std::snprintf(rate, sizeof rate, "  %.*f/s", r < 10.0 ? 2 : 1, r);
   }
@@ -35,28 +37,37 @@ ProgressBar::ProgressBar(std::ostream* out, int total, std::string label, bool i
 ProgressBar::ProgressBar(std::ostream* out, int total, std::string label)
     : ProgressBar(out, total, std::move(label), ::isatty(STDERR_FILENO) != 0) {}
 
-void ProgressBar::update(int done) {
+void ProgressBar::update(int done, const std::string& detail) {
   if (out_ == nullptr || finished_) return;
-  update_at(done, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count());
+  update_at(done, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(), detail);
 }
 
-void ProgressBar::update_at(int done, double el) {
+void ProgressBar::update_at(int done, double el, const std::string& detail) {
   if (out_ == nullptr || finished_) return;
+  const std::string line = label_ + ' ' + progress_line(done, total_, el) + (detail.empty() ? "" : "  " + detail);
   if (interactive_) {
-    *out_ << "\r" << label_ << ' ' << progress_line(done, total_, el) << std::flush;
+    *out_ << "\r" << line << "\033[K" << std::flush;  // erase what a longer line left
+    drawn_ = true;
     return;
   }
   const int decile = total_ > 0 ? done * 10 / total_ : 10;
   if (decile == last_decile_ && el - last_line_s_ < kLogInterval_s) return;
   last_decile_ = decile;
   last_line_s_ = el;
-  *out_ << label_ << ' ' << progress_line(done, total_, el) << '\n' << std::flush;
+  *out_ << line << '\n' << std::flush;
+}
+
+void ProgressBar::message(const std::string& line) {
+  if (out_ == nullptr) return;
+  if (interactive_ && drawn_) *out_ << "\r\033[K";
+  drawn_ = false;
+  *out_ << line << '\n' << std::flush;
 }
 
 void ProgressBar::finish() {
   if (out_ == nullptr || finished_) return;
   finished_ = true;
-  if (interactive_) *out_ << '\n' << std::flush;
+  if (interactive_ && drawn_) *out_ << '\n' << std::flush;
 }
 
 ProgressBar::~ProgressBar() { finish(); }

@@ -61,4 +61,24 @@ TEST(Progress, TerminalModeRedrawsInPlace) {
   EXPECT_EQ(std::count(s.begin(), s.end(), '\n'), 1);
 }
 
+TEST(Progress, DetailFollowsTheBarAndMessagesKeepTheirOwnLine) {
+  std::ostringstream log;
+  core::ProgressBar off(&log, 10, "train", false);
+  off.update_at(5, 1.0, "loss 0.25");
+  off.message("model a: done");
+  off.update_at(10, 2.0, "loss 0.125");
+  EXPECT_EQ(log.str(),
+            "train " + core::progress_line(5, 10, 1.0) + "  loss 0.25\nmodel a: done\ntrain " +
+                core::progress_line(10, 10, 2.0) + "  loss 0.125\n");
+
+  std::ostringstream tty;
+  core::ProgressBar on(&tty, 10, "train", true);
+  on.update_at(5, 1.0, "loss 0.25");
+  on.message("model a: done");  // erases the bar's line first
+  on.finish();                  // nothing drawn since the message: no empty line
+  const std::string s = tty.str();
+  EXPECT_NE(s.find("\r\033[Kmodel a: done\n"), std::string::npos) << s;
+  EXPECT_EQ(std::count(s.begin(), s.end(), '\n'), 1) << s;
+}
+
 }  // namespace

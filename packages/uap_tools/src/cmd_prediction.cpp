@@ -5,6 +5,7 @@
 #include "subcommand.hpp"
 
 #include "uap_core/atomic_file.hpp"
+#include "uap_core/progress.hpp"
 #include "uap_prediction/constant_velocity.hpp"
 #include "uap_prediction/dataset.hpp"
 #include "uap_prediction/metrics.hpp"
@@ -97,41 +98,51 @@ void write_model_file(const ModelJob& j, const fs::path& data_dir, const std::st
   core::write_file_atomically(j.dir / pr::kModelFile, y);
 }
 
-// Progress of the whole run: one bar over all batches of all tasks (loss of the latest report).
+// Progress of the whole run: one core::ProgressBar over all batches of all tasks, the latest
+// report's member, phase, epoch and losses after it; lines of their own through message().
 class TrainDisplay {
  public:
   TrainDisplay(std::size_t total_units, bool quiet)
-      : total_(total_units), quiet_(quiet), interactive_(::isatty(STDERR_FILENO) != 0), t0_(std::chrono::steady_clock::now()) {}
+      : total_(total_units), bar_(quiet ? nullptr : &std::cerr, static_cast<int>(total_units), "train") {}
   void report(const std::string& who, std::size_t units_done_in_task, std::size_t task_slot, const pr::TrainProgress& p) {
     if (task_slot >= done_in_task_.size()) done_in_task_.resize(task_slot + 1, 0);
     done_in_task_[task_slot] = units_done_in_task;
-    if (quiet_) return;
     std::size_t done = finished_units_;
     for (const std::size_t d : done_in_task_) done += d;
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    const std::string line = core::progress_line(static_cast<int>(std::min(done, total_)), static_cast<int>(total_), el) + "  " +
-                             who + " " + p.phase + " epoch " + std::to_string(p.epoch + 1) + "/" + std::to_string(p.epochs) +
-                             " loss " + fmt(p.loss) + " val " + fmt(p.val_loss);
-    if (interactive_) {
-      std::cerr << "\r" << line << "   " << std::flush;
-    } else if (p.batch == p.batches) {  // logs: one line per finished epoch
-      std::cerr << line << "\n" << std::flush;
-    }
+    bar_.update(static_cast<int>(std::min(done, total_)), who + " " + p.phase + " epoch " + std::to_string(p.epoch + 1) + "/" +
+                                                              std::to_string(p.epochs) + " loss " + fmt(p.loss) + " val " +
+                                                              fmt(p.val_loss));
   }
   void task_done(std::size_t task_slot, std::size_t units, const std::string& msg) {
     if (task_slot < done_in_task_.size()) done_in_task_[task_slot] = 0;
     finished_units_ += units;
-    if (quiet_) return;
-    if (interactive_) std::cerr << "\r\033[K";
-    std::cerr << msg << "\n" << std::flush;
+    bar_.message(msg);
   }
+  void message(const std::string& line) { bar_.message(line); }
 
  private:
   std::size_t total_;
-  bool quiet_, interactive_;
+  core::ProgressBar bar_;
   std::size_t finished_units_ = 0;
   std::vector<std::size_t> done_in_task_;
-  std::chrono::steady_clock::time_point t0_;
+};
+
+/// A (done, total) progress callback that draws one core::ProgressBar (silent with --quiet).
+/// Copies share the bar, as std::function copies its target.
+class CountProgress {
+ public:
+  CountProgress(bool quiet, std::string label) : quiet_(quiet), label_(std::move(label)) {}
+  void operator()(std::size_t done, std::size_t total) {
+    if (quiet_) return;
+    if (!*bar_) *bar_ = std::make_shared<core::ProgressBar>(&std::cerr, static_cast<int>(total), label_);
+    (*bar_)->update(static_cast<int>(done));
+    if (done == total) (*bar_)->finish();
+  }
+
+ private:
+  bool quiet_;
+  std::string label_;
+  std::shared_ptr<std::shared_ptr<core::ProgressBar>> bar_ = std::make_shared<std::shared_ptr<core::ProgressBar>>();
 };
 
 std::string member_label(const ModelJob& j, int m) {
@@ -167,14 +178,7 @@ int run_train(const TrainArgs& a) {
       if (all_done) continue;
       Datasets d;
       const fs::path cache = dir / ".uap_dataset_cache";
-      auto progress = [&a](const char* what) {
-        return [&a, what](std::size_t done, std::size_t total) {
-          if (!a.quiet && (done == total || done % 100 == 0)) {
-            std::cerr << "\rbuilding the " << what << " dataset: " << done << "/" << total << " scenarios" << std::flush;
-            if (done == total) std::cerr << "\n";
-          }
-        };
-      };
+      auto progress = [&a](const char* what) { return CountProgress(a.quiet, std::string(what) + " dataset (scenarios)"); };
       const auto t0 = std::chrono::steady_clock::now();
       d.train = pr::cached_dataset(split.train, j.config.data.train, &split, j.config.data.hold_out_rare,
                                    cache / (pr::cache_key(split.train, j.config.data.train, j.config.data.hold_out_rare) + ".bin"),
@@ -227,7 +231,7 @@ int run_train(const TrainArgs& a) {
       }
       if (--remaining[t.model] == 0) {
         write_model_file(jobs[t.model], data_dir_of[jobs[t.model].data_key], a.command_line);
-        if (!a.quiet) std::cerr << jobs[t.model].config.name << ": done -> " << jobs[t.model].dir.string() << "\n";
+        display.message(jobs[t.model].config.name + ": done -> " + jobs[t.model].dir.string());
       }
     };
     auto summary = [&](std::size_t ti) {
@@ -389,13 +393,7 @@ int run_eval_prediction(const EvalArgs& a) {
     cfg.stride_steps = a.stride;
     cfg.max_samples_per_scenario = a.max_per_scenario;
     std::vector<std::string> skipped;
-    auto progress = [&a](const std::string& who) {
-      return [&a, who](std::size_t done, std::size_t total) {
-        if (!a.quiet && ::isatty(STDERR_FILENO) != 0) {
-          std::cerr << "\r" << who << ": " << done << "/" << total << " scenarios" << (done == total ? "\n" : "") << std::flush;
-        }
-      };
-    };
+    auto progress = [&a](const std::string& who) { return CountProgress(a.quiet, who + " (scenarios)"); };
     if (!a.no_cv) {
       Row r;
       r.name = "CV";
@@ -521,11 +519,7 @@ int run_calibrate(const CalibrateArgs& a) {
           [model](const scenario::Scenario& s) {
             return std::make_unique<pr::NetworkPredictor>(model, pr::MapSegments::from_scenario(s));
           },
-          cfg, nullptr, [&a, &mc](std::size_t done, std::size_t total) {
-            if (!a.quiet && ::isatty(STDERR_FILENO) != 0) {
-              std::cerr << "\r" << mc.name << ": " << done << "/" << total << " scenarios" << (done == total ? "\n" : "") << std::flush;
-            }
-          });
+          cfg, nullptr, CountProgress(a.quiet, mc.name + " (scenarios)"));
       if (m.samples == 0) throw std::invalid_argument(scen + ": no sample to calibrate on");
       const std::size_t best = pr::best_sigma_scale(m);
       const double old_scale = mc.calibration.sigma_scale;

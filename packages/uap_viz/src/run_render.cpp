@@ -40,10 +40,10 @@ void draw_snapshot(const Ctx& cr, const View& v, const sim::StepSnapshot& snap) 
           cr->scale(std::max(ev(1) * v.scale(), 1.0), std::max(ev(0) * v.scale(), 1.0));
           cr->arc(0, 0, 1.0, 0, 2 * std::numbers::pi);
           cr->restore();
-          cr->set_source_rgba(0.95, 0.5, 0.05, 0.12 + 0.3 * w);
+          set_colour(cr, colours::prediction, 0.10 + 0.25 * w);
           cr->fill();
         }
-        cr->set_source_rgba(0.9, 0.45, 0.0, 0.4 + 0.5 * w);
+        set_colour(cr, colours::prediction, 0.4 + 0.5 * w);
         cr->set_line_width(1.0);
         for (int t = 0; t < op.steps(); ++t) {
           const auto& g = op.at(m, k, t);
@@ -56,10 +56,10 @@ void draw_snapshot(const Ctx& cr, const View& v, const sim::StepSnapshot& snap) 
   }
   for (const auto& c : snap.plan.candidates) {
     switch (c.tier) {
-      case core::CandidateTier::valid: cr->set_source_rgba(0.1, 0.65, 0.2, 0.55); break;
-      case core::CandidateTier::collision_check_failed: cr->set_source_rgba(0.95, 0.55, 0.0, 0.55); break;
-      case core::CandidateTier::off_road: cr->set_source_rgba(0.6, 0.2, 0.7, 0.35); break;
-      case core::CandidateTier::infeasible: cr->set_source_rgba(0.55, 0.55, 0.55, 0.3); break;
+      case core::CandidateTier::valid: set_colour(cr, colours::valid, 0.55); break;
+      case core::CandidateTier::collision_check_failed: set_colour(cr, colours::collision_check_failed, 0.55); break;
+      case core::CandidateTier::off_road: set_colour(cr, colours::off_road, 0.35); break;
+      case core::CandidateTier::infeasible: set_colour(cr, colours::infeasible, 0.3); break;
     }
     if (c.emergency) {
       const std::vector<double> dash{4.0, 3.0};
@@ -70,7 +70,7 @@ void draw_snapshot(const Ctx& cr, const View& v, const sim::StepSnapshot& snap) 
     cr->stroke();
     cr->unset_dash();
   }
-  cr->set_source_rgb(0, 0, 0);
+  set_colour(cr, colours::chosen);
   cr->set_line_width(2.5);
   trajectory_path(cr, v, snap.plan.trajectory);
   cr->stroke();
@@ -93,11 +93,11 @@ void draw_frame(const scenario::Scenario& sc, const sim::SimulationResult& res, 
     polygon_path(cr, v, scenario::shape_polygon(ob.shape, st->position, st->orientation));
     const bool observed = !planned || seen.count(ob.id) > 0;
     if (observed) {
-      cr->set_source_rgb(0.16, 0.38, 0.75);
+      set_colour(cr, ob.role == scenario::ObstacleRole::static_obstacle ? colours::static_obstacle : colours::obstacle);
       cr->fill_preserve();
-      cr->set_source_rgb(0.05, 0.15, 0.4);
+      set_colour(cr, colours::obstacle_edge);
     } else {
-      cr->set_source_rgb(0.93, 0.93, 0.93);
+      set_colour(cr, colours::unseen);
       cr->fill_preserve();
       cr->set_source_rgb(0.5, 0.5, 0.5);
     }
@@ -105,14 +105,14 @@ void draw_frame(const scenario::Scenario& sc, const sim::SimulationResult& res, 
     cr->stroke();
     if (res.outcome == sim::Outcome::collision && ob.id == res.collision_obstacle && rec.step == res.outcome_step) {
       polygon_path(cr, v, scenario::shape_polygon(ob.shape, st->position, st->orientation));
-      cr->set_source_rgb(0.9, 0.1, 0.1);
-      cr->set_line_width(3.0);
+      set_colour(cr, colours::collision);
+      cr->set_line_width(3.5);
       cr->stroke();
     }
   }
   if (rec.snapshot) draw_snapshot(cr, v, *rec.snapshot);
   // Driven path so far, then the ego.
-  cr->set_source_rgb(0.85, 0.2, 0.2);
+  set_colour(cr, colours::ego);
   cr->set_line_width(1.5);
   for (std::size_t i = 0; i <= idx && i < res.driven.states.size(); ++i) {
     const auto& s = res.driven.states[i];
@@ -122,7 +122,7 @@ void draw_frame(const scenario::Scenario& sc, const sim::SimulationResult& res, 
   cr->stroke();
   const core::VehicleParameters veh;
   polygon_path(cr, v, core::footprint(rec.ego, veh.length_m, veh.width_m).polygon());
-  cr->set_source_rgb(0.85, 0.1, 0.1);
+  set_colour(cr, colours::ego);
   cr->fill();
   cr->set_source_rgb(0, 0, 0);
   char buf[256];
@@ -134,35 +134,51 @@ void draw_frame(const scenario::Scenario& sc, const sim::SimulationResult& res, 
     std::snprintf(buf, sizeof buf, "outcome: %s", std::string(to_string(res.outcome)).c_str());
     draw_text(cr, 10, 66, buf, 14);
   }
-  draw_text(cr, 10, o.height_px - 12.0, "red: ego · blue: perceived obstacle · light grey: not perceived · green: goal", 12);
+  draw_text(cr, 10, o.height_px - 12.0,
+            "red: ego and its driven path · blue: perceived obstacle (dark grey: static) · light grey: not perceived · "
+            "green: goal · yellow outline: the obstacle hit",
+            12);
   if (rec.snapshot) {
     draw_text(cr, 10, o.height_px - 30.0,
-         "candidates: green valid · orange collision check failed · purple off road · grey infeasible · dashed emergency;"
-         " black: chosen; orange ellipses: predicted 2-sigma",
-         12);
+              "candidates: teal valid · orange collision check failed · purple off road · grey infeasible · dashed "
+              "emergency · black: chosen · light blue: predicted means and 2-sigma ellipses (every 0.5 s)",
+              12);
   }
+  draw_scale_bar(cr, o.width_px - 150.0, 30.0, v.scale(), 120.0);
   save_png(surface, file);
 }
 
-// Distinguishable on white, in the order runs are given.
-const std::vector<Rgb> kPalette{{0.12, 0.47, 0.71}, {0.89, 0.10, 0.11}, {0.20, 0.63, 0.17}, {1.00, 0.50, 0.00},
-                                {0.42, 0.24, 0.60}, {0.65, 0.34, 0.16}, {0.97, 0.51, 0.75}, {0.40, 0.40, 0.40}};
+// The runs of a comparison, in the order given: distinguishable on white, and none of the colours
+// that mean something else in these pictures (ego red, obstacle blue, goal green).
+const std::vector<Rgb> kPalette{{0.0, 0.0, 0.0},    {0.42, 0.24, 0.60}, {0.65, 0.34, 0.16}, {0.97, 0.51, 0.75},
+                                {0.50, 0.50, 0.00}, {0.00, 0.50, 0.50}, {0.85, 0.65, 0.00}, {0.55, 0.55, 0.55}};
+// Dash patterns of a series drawn over an identical earlier one (the k-th such series).
+const std::vector<std::vector<double>> kDashes{{8.0, 5.0}, {2.0, 4.0}, {10.0, 3.0, 2.0, 3.0}, {4.0, 4.0}};
 
 Rgb colour(std::size_t i) { return kPalette[i % kPalette.size()]; }
 
-struct Series {
-  std::vector<double> t, y;  ///< y < 0: not computed at that step
-};
+}  // namespace
 
-// One panel: a framed plot of y over t per series (colour k of the palette, or `colours`), with
-// its title, y maximum and t maximum; "not computed" when no series has a value >= 0.
+int identical_series(const std::vector<Series>& series, std::size_t k) {
+  for (std::size_t j = 0; j < k && k < series.size(); ++j) {
+    if (series[j].t == series[k].t && series[j].y == series[k].y) return static_cast<int>(j);
+  }
+  return -1;
+}
+
+namespace {
+
+/// One panel: a framed plot of y over t per series (colour k of the palette, or `colours`), round
+/// ticks and labels on both axes (time in s below), its title (with the unit) and a one-line
+/// definition; a series identical to an earlier one is dashed so that both stay visible;
+/// "not computed" when no series has a value >= 0.
 void draw_multi_panel(const Ctx& cr, double x0, double y0, double w, double h, const std::string& title,
-                      const std::vector<Series>& series, double t_max, const std::vector<Rgb>& colours = {}) {
+                      const std::string& definition, const std::vector<Series>& series, double t_max,
+                      const std::vector<Rgb>& colours = {}) {
   cr->set_source_rgb(0, 0, 0);
-  cr->set_line_width(1.0);
-  cr->rectangle(x0, y0, w, h);
-  cr->stroke();
-  draw_text(cr, x0, y0 - 6, title, 13);
+  draw_text(cr, x0, y0 - 20, title, 13);
+  cr->set_source_rgb(0.35, 0.35, 0.35);
+  draw_text(cr, x0, y0 - 6, definition, 11);
   double ymax = 0.0;
   bool any = false;
   for (const Series& s : series) {
@@ -173,43 +189,73 @@ void draw_multi_panel(const Ctx& cr, double x0, double y0, double w, double h, c
       }
     }
   }
+  const std::vector<double> yt = round_ticks(0.0, any && ymax > 0 ? ymax * 1.05 : 1.0, 6);
+  const double ytop = yt.size() > 1 ? yt.back() + (yt.back() < ymax ? yt[1] - yt[0] : 0.0) : 1.0;
+  const std::vector<double> tt = round_ticks(0.0, std::max(t_max, 1e-9), 10);
+  const double y_step = yt.size() > 1 ? yt[1] - yt[0] : 1.0, t_step = tt.size() > 1 ? tt[1] - tt[0] : 1.0;
+  const auto px_of = [&](double t) { return x0 + w * t / std::max(t_max, 1e-9); };
+  const auto py_of = [&](double y) { return y0 + h - h * y / ytop; };
+  // Grid and tick labels.
+  cr->set_line_width(0.5);
+  for (const double y : yt) {
+    cr->set_source_rgb(0.85, 0.85, 0.85);
+    cr->move_to(x0, py_of(y));
+    cr->line_to(x0 + w, py_of(y));
+    cr->stroke();
+    cr->set_source_rgb(0.3, 0.3, 0.3);
+    const std::string l = tick_label(y, y_step);
+    draw_text(cr, x0 - 8 - 6.5 * static_cast<double>(l.size()), py_of(y) + 4, l, 11);
+  }
+  for (const double t : tt) {
+    cr->set_source_rgb(0.85, 0.85, 0.85);
+    cr->move_to(px_of(t), y0);
+    cr->line_to(px_of(t), y0 + h);
+    cr->stroke();
+    cr->set_source_rgb(0.3, 0.3, 0.3);
+    const std::string l = tick_label(t, t_step);
+    draw_text(cr, px_of(t) - 3.2 * static_cast<double>(l.size()), y0 + h + 14, l, 11);
+  }
+  draw_text(cr, x0 + 0.5 * w - 22, y0 + h + 30, "time [s]", 11);
+  cr->set_source_rgb(0, 0, 0);
+  cr->set_line_width(1.0);
+  cr->rectangle(x0, y0, w, h);
+  cr->stroke();
   if (!any) {
     cr->set_source_rgb(0.5, 0.5, 0.5);
     draw_text(cr, x0 + 0.5 * w - 60, y0 + 0.5 * h, "not computed", 14);
     return;
   }
-  ymax = ymax > 0 ? ymax * 1.1 : 1.0;
-  cr->set_source_rgb(0.3, 0.3, 0.3);
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3g", ymax);
-  draw_text(cr, x0 - 45, y0 + 10, buf, 11);
-  draw_text(cr, x0 - 15, y0 + h, "0", 11);
-  std::snprintf(buf, sizeof buf, "%.1f s", t_max);
-  draw_text(cr, x0 + w - 30, y0 + h + 14, buf, 11);
+  std::size_t dashed = 0;
   for (std::size_t k = 0; k < series.size(); ++k) {
     const Rgb c = k < colours.size() ? colours[k] : colour(k);
-    cr->set_source_rgb(c.r, c.g, c.b);
+    set_colour(cr, c);
     cr->set_line_width(colours.empty() ? 1.6 : 1.8);
+    if (identical_series(series, k) >= 0) cr->set_dash(kDashes[dashed++ % kDashes.size()], 0.0);
     bool first = true;
     for (std::size_t i = 0; i < series[k].t.size(); ++i) {
       if (series[k].y[i] < 0) {
         first = true;
         continue;
       }
-      const double px = x0 + w * series[k].t[i] / std::max(t_max, 1e-9);
-      const double py = y0 + h - h * series[k].y[i] / ymax;
+      const double px = px_of(series[k].t[i]);
+      const double py = py_of(series[k].y[i]);
       if (first) cr->move_to(px, py);
       else cr->line_to(px, py);
       first = false;
     }
     cr->stroke();
+    cr->unset_dash();
   }
 }
 
-void draw_panel(const Ctx& cr, double x0, double y0, double w, double h, const std::string& title,
-                const std::vector<double>& t, const std::vector<double>& y, double t_max) {
-  draw_multi_panel(cr, x0, y0, w, h, title, {Series{t, y}}, t_max, {Rgb{0.1, 0.3, 0.8}});
-}
+constexpr const char* kSpeedTitle = "speed [m/s]";
+constexpr const char* kSpeedDefinition = "the ego's speed along its heading";
+constexpr const char* kRiskTruthTitle = "risk, ground truth [-]";
+constexpr const char* kRiskTruthDefinition =
+    "the chosen trajectory's risk (collision probability x harm, summed over the obstacles) against the recorded futures";
+constexpr const char* kRiskPredictionTitle = "risk, predicted [-]";
+constexpr const char* kRiskPredictionDefinition =
+    "the same trajectory's risk under the method's own prediction and risk model (what the planner saw)";
 
 }  // namespace
 
@@ -233,16 +279,17 @@ std::vector<std::filesystem::path> render_run(const scenario::Scenario& sc, cons
     risk_pred.push_back(s.risk_prediction);
   }
   const double t_max = t.empty() ? 1.0 : t.back();
-  const int W = 900, H = 760;
+  const int W = 900, H = 800;
   auto surface = Cairo::ImageSurface::create(Cairo::Surface::Format::ARGB32, W, H);
   auto cr = Cairo::Context::create(surface);
   cr->set_source_rgb(1, 1, 1);
   cr->paint();
   cr->set_source_rgb(0, 0, 0);
   draw_text(cr, 20, 24, o.title + "  (outcome: " + std::string(to_string(res.outcome)) + ")", 14);
-  draw_panel(cr, 70, 60, W - 100, 190, "speed [m/s]", t, speed, t_max);
-  draw_panel(cr, 70, 300, W - 100, 190, "risk (ground truth)", t, risk_gt, t_max);
-  draw_panel(cr, 70, 540, W - 100, 190, "risk (prediction)", t, risk_pred, t_max);
+  const std::vector<Rgb> one{colours::ego};
+  draw_multi_panel(cr, 70, 80, W - 100, 170, kSpeedTitle, kSpeedDefinition, {Series{t, speed}}, t_max, one);
+  draw_multi_panel(cr, 70, 330, W - 100, 170, kRiskTruthTitle, kRiskTruthDefinition, {Series{t, risk_gt}}, t_max, one);
+  draw_multi_panel(cr, 70, 580, W - 100, 170, kRiskPredictionTitle, kRiskPredictionDefinition, {Series{t, risk_pred}}, t_max, one);
   files.push_back(dir / "timeseries.png");
   save_png(surface, files.back());
   return files;
@@ -257,16 +304,35 @@ std::string legend_entry(const ComparedRun& r, double dt) {
   return s + buf;
 }
 
-// One line per run from y = 44 down: its colour swatch at x, then legend_entry + suffix.
+// The earlier run whose driven trajectory equals run k's in every state, -1 when none does.
+int identical_run(const std::vector<ComparedRun>& runs, std::size_t k) {
+  std::vector<Series> xs(runs.size());
+  for (std::size_t i = 0; i <= k; ++i) {
+    for (const auto& s : runs[i].result.driven.states) {
+      xs[i].t.push_back(s.x);
+      xs[i].y.push_back(s.y);
+    }
+  }
+  return identical_series(xs, k);
+}
+
+// One line per run from y = 44 down: its colour swatch (dashed like its lines when it repeats an
+// earlier run) at x, then legend_entry, "identical to ..." where it repeats one, + suffix.
 void draw_legend(const Ctx& cr, double x, const std::vector<ComparedRun>& runs, double dt, const std::string& suffix) {
+  std::size_t dashed = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    const Rgb c = colour(k);
     const double y = 44 + 22.0 * static_cast<double>(k);
-    cr->set_source_rgb(c.r, c.g, c.b);
-    cr->rectangle(x, y - 10, 24, 6);
-    cr->fill();
+    set_colour(cr, colour(k));
+    cr->set_line_width(3.0);
+    const int same = identical_run(runs, k);
+    if (same >= 0) cr->set_dash(kDashes[dashed++ % kDashes.size()], 0.0);
+    cr->move_to(x, y - 7);
+    cr->line_to(x + 24, y - 7);
+    cr->stroke();
+    cr->unset_dash();
     cr->set_source_rgb(0, 0, 0);
-    draw_text(cr, x + 32, y, legend_entry(runs[k], dt) + suffix, 12);
+    const std::string note = same >= 0 ? "  (drove the same path as " + runs[static_cast<std::size_t>(same)].label + ")" : "";
+    draw_text(cr, x + 32, y, legend_entry(runs[k], dt) + note + suffix, 12);
   }
 }
 
@@ -293,7 +359,7 @@ std::vector<std::filesystem::path> render_comparison(const scenario::Scenario& s
   }
   const int W = 1000;
   const int legend_h = 22 * static_cast<int>(runs.size()) + 10;
-  const int H = 720 + legend_h;
+  const int H = 800 + legend_h;
   {
     auto surface = Cairo::ImageSurface::create(Cairo::Surface::Format::ARGB32, W, H);
     auto cr = Cairo::Context::create(surface);
@@ -303,9 +369,9 @@ std::vector<std::filesystem::path> render_comparison(const scenario::Scenario& s
     draw_text(cr, 20, 24, title, 14);
     draw_legend(cr, 24, runs, sc.dt, "");
     const double top = 30.0 + legend_h;
-    draw_multi_panel(cr, 70, top + 20, W - 100, 180, "speed [m/s]", speed, t_max);
-    draw_multi_panel(cr, 70, top + 250, W - 100, 180, "risk (ground truth)", gt, t_max);
-    draw_multi_panel(cr, 70, top + 480, W - 100, 180, "risk (prediction)", pred, t_max);
+    draw_multi_panel(cr, 70, top + 40, W - 100, 170, kSpeedTitle, kSpeedDefinition, speed, t_max);
+    draw_multi_panel(cr, 70, top + 290, W - 100, 170, kRiskTruthTitle, kRiskTruthDefinition, gt, t_max);
+    draw_multi_panel(cr, 70, top + 540, W - 100, 170, kRiskPredictionTitle, kRiskPredictionDefinition, pred, t_max);
     save_png(surface, timeseries_png);
   }
   // The scene: fit every driven path (and the ego start) with a margin.
@@ -334,7 +400,7 @@ std::vector<std::filesystem::path> render_comparison(const scenario::Scenario& s
     if (!ob.initial_state) continue;
     if (ob.role == scenario::ObstacleRole::static_obstacle) {
       polygon_path(cr, v, scenario::shape_polygon(ob.shape, ob.initial_state->position, ob.initial_state->orientation));
-      cr->set_source_rgb(0.35, 0.35, 0.35);
+      set_colour(cr, colours::static_obstacle);
       cr->fill();
       continue;
     }
@@ -350,19 +416,21 @@ std::vector<std::filesystem::path> render_comparison(const scenario::Scenario& s
     cr->set_line_width(1.0);
     cr->stroke();
     polygon_path(cr, v, scenario::shape_polygon(ob.shape, ob.initial_state->position, ob.initial_state->orientation));
-    cr->set_source_rgba(0.16, 0.38, 0.75, 0.6);
+    set_colour(cr, colours::obstacle, 0.6);
     cr->fill();
   }
+  std::size_t dashed = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    const Rgb c = colour(k);
     const auto& states = runs[k].result.driven.states;
-    cr->set_source_rgb(c.r, c.g, c.b);
+    set_colour(cr, colour(k));
     cr->set_line_width(2.2);
+    if (identical_run(runs, k) >= 0) cr->set_dash(kDashes[dashed++ % kDashes.size()], 0.0);
     for (std::size_t i = 0; i < states.size(); ++i) {
       if (i == 0) cr->move_to(v.px(states[i].x), v.py(states[i].y));
       else cr->line_to(v.px(states[i].x), v.py(states[i].y));
     }
     cr->stroke();
+    cr->unset_dash();
     const auto& end = states.back();
     const double ex = v.px(end.x), ey = v.py(end.y);
     if (runs[k].result.outcome == sim::Outcome::collision) {
@@ -380,13 +448,16 @@ std::vector<std::filesystem::path> render_comparison(const scenario::Scenario& s
   const auto& start = runs.front().result.driven.states.front();
   const core::VehicleParameters veh;
   polygon_path(cr, v, core::footprint(start, veh.length_m, veh.width_m).polygon());
-  cr->set_source_rgb(0.1, 0.1, 0.1);
+  set_colour(cr, colours::ego);
   cr->fill();
   cr->restore();
   cr->set_source_rgb(0, 0, 0);
   draw_text(cr, 10, 22, title, 14);
   draw_legend(cr, 14, runs, sc.dt, "  (path: dot = end, cross = collision)");
-  draw_text(cr, 10, SH - 12.0, "black: ego start · blue: obstacles at the start, grey: their recorded paths · green: goal", 12);
+  draw_text(cr, 10, SH - 12.0,
+            "red: ego start · blue: obstacles at the start (dark grey: static), grey lines: their recorded paths · green: goal",
+            12);
+  draw_scale_bar(cr, SW - 150.0, SH - 30.0, v.scale(), 120.0);
   save_png(surface, scene_png);
   return {timeseries_png, scene_png};
 }

@@ -35,7 +35,7 @@ void draw(const Ctx& cr, const View& v, const scenario::Scenario& sc,
   if (o.draw_route && !sc.planning_problems.empty()) {
     if (const auto route = scenario::find_route(sc, sc.planning_problems.front())) {
       polyline_path(cr, v, route->center_line);
-      cr->set_source_rgba(0.10, 0.30, 0.90, 0.8);
+      set_colour(cr, colours::route, 0.8);
       cr->set_line_width(2.0);
       cr->set_dash(std::vector<double>{10.0, 4.0}, 0.0);
       cr->stroke();
@@ -47,7 +47,7 @@ void draw(const Ctx& cr, const View& v, const scenario::Scenario& sc,
   const double label = std::clamp(v.scale() * 1.6, 8.0, 14.0);
   for (const auto& ob : sc.obstacles) {
     const auto polys = obstacle_polygons(ob, o.step);
-    const Rgb c = ob.role == scenario::ObstacleRole::dynamic_obstacle ? obstacle_colour(ob.type) : Rgb{0.3, 0.3, 0.3};
+    const Rgb c = ob.role == scenario::ObstacleRole::dynamic_obstacle ? colours::obstacle : colours::static_obstacle;
     for (const auto& p : polys) {
       polygon_path(cr, v, p);
       cr->set_source_rgba(c.r, c.g, c.b, 0.75);
@@ -61,7 +61,10 @@ void draw(const Ctx& cr, const View& v, const scenario::Scenario& sc,
       for (const auto& q : polys.front()) c0 += q;
       c0 /= static_cast<double>(polys.front().size());
       cr->set_source_rgb(0.1, 0.1, 0.1);
-      draw_text(cr, v.px(c0.x()) + 4, v.py(c0.y()) - 4, std::to_string(ob.id), label);
+      // The id, and the type where it is not a car (one colour for every obstacle).
+      std::string text = std::to_string(ob.id);
+      if (ob.type != core::ObstacleType::car) text.append(" ").append(core::to_string(ob.type));
+      draw_text(cr, v.px(c0.x()) + 4, v.py(c0.y()) - 4, text, label);
     }
   }
 
@@ -74,7 +77,7 @@ void draw(const Ctx& cr, const View& v, const scenario::Scenario& sc,
     s.yaw = pp.initial_state.orientation;
     const auto box = core::footprint(s, ego.length_m, ego.width_m);
     polygon_path(cr, v, box.polygon());
-    cr->set_source_rgba(0.90, 0.20, 0.15, 0.85);
+    set_colour(cr, colours::ego, 0.85);
     cr->fill_preserve();
     cr->set_source_rgb(0.55, 0.05, 0.05);
     cr->set_line_width(1.2);
@@ -85,19 +88,15 @@ void draw(const Ctx& cr, const View& v, const scenario::Scenario& sc,
     cr->stroke();
   }
 
-  // Title and a 10 m scale bar.
-  char title[256];
-  std::snprintf(title, sizeof title, "%s  (%s)  step %d, t = %.2f s   red: ego start  green: goal  blue: route",
+  // Title with the legend, and a scale bar.
+  char title[320];
+  std::snprintf(title, sizeof title,
+                "%s  (%s)  step %d, t = %.2f s   red: ego start · blue: obstacle (dark grey: static) · green: goal · "
+                "brown dashed: route",
                 sc.benchmark_id.c_str(), sc.version.c_str(), o.step, o.step * sc.dt);
   cr->set_source_rgb(0, 0, 0);
   draw_text(cr, 8, 19, title, 13);
-  const double bar_m = v.scale() * 10.0 > 30.0 ? 10.0 : 100.0;
-  const double x0 = 10, y0 = v.height() - 12.0;
-  cr->move_to(x0, y0);
-  cr->line_to(x0 + bar_m * v.scale(), y0);
-  cr->set_line_width(3.0);
-  cr->stroke();
-  draw_text(cr, x0, y0 - 6, std::to_string(static_cast<int>(bar_m)) + " m", 11);
+  draw_scale_bar(cr, 10.0, v.height() - 12.0, v.scale(), std::min(150.0, 0.3 * v.width()));
 }
 
 }  // namespace

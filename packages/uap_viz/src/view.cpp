@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace uap::viz {
@@ -36,6 +37,65 @@ View View::centred(double cx, double cy, double scale, int w_px, int h_px) {
   return v;
 }
 
+std::vector<double> round_ticks(double lo, double hi, int max_ticks) {
+  max_ticks = std::max(max_ticks, 2);
+  if (!(hi > lo)) return {lo};
+  const double raw = (hi - lo) / (max_ticks - 1);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10.0 * mag;
+  for (const double m : {1.0, 2.0, 5.0}) {
+    if (m * mag >= raw * (1 - 1e-9)) {
+      step = m * mag;
+      break;
+    }
+  }
+  std::vector<double> out;
+  for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + 1e-9 * step; k += 1.0) out.push_back(k * step + 0.0);
+  return out;
+}
+
+std::string tick_label(double value, double step) {
+  value = std::round(value / step) * step + 0.0;  // a multiple of the step, no "-0"
+  char buf[32];
+  if (step < 1e-3 || step >= 1e6) {
+    std::snprintf(buf, sizeof buf, "%.3g", value);  // 5e-05, 0.00015
+  } else {
+    const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  }
+  return buf;
+}
+
+double scale_bar_m(double px_per_m, double max_px) {
+  double best = 0.01;
+  for (double mag = 0.01; mag <= 1e6; mag *= 10.0) {
+    for (const double m : {1.0, 2.0, 5.0}) {
+      if (m * mag * px_per_m <= max_px) best = m * mag;
+    }
+  }
+  return best;
+}
+
+void draw_scale_bar(const Ctx& cr, double x, double y, double px_per_m, double max_px) {
+  const double m = scale_bar_m(px_per_m, max_px);
+  const double len = m * px_per_m;
+  cr->set_source_rgb(0, 0, 0);
+  cr->set_line_width(3.0);
+  cr->move_to(x, y);
+  cr->line_to(x + len, y);
+  cr->stroke();
+  cr->set_line_width(1.0);
+  for (const double e : {x, x + len}) {
+    cr->move_to(e, y - 5);
+    cr->line_to(e, y + 2);
+  }
+  cr->stroke();
+  char buf[32];
+  if (m >= 1.0) std::snprintf(buf, sizeof buf, "%.0f m", m);
+  else std::snprintf(buf, sizeof buf, "%.2g m", m);
+  draw_text(cr, x, y - 8, buf, 11);
+}
+
 void polygon_path(const Ctx& cr, const View& v, const core::Polygon2& p) {
   if (p.empty()) return;
   cr->move_to(v.px(p[0].x()), v.py(p[0].y()));
@@ -61,21 +121,6 @@ void draw_text(const Ctx& cr, double x, double y, const std::string& s, double s
   cr->set_font_size(size);
   cr->move_to(x, y);
   cr->show_text(s);
-}
-
-Rgb obstacle_colour(core::ObstacleType t) {
-  using core::ObstacleType;
-  switch (t) {
-    case ObstacleType::car:
-    case ObstacleType::taxi:
-    case ObstacleType::priority_vehicle: return {0.16, 0.38, 0.75};
-    case ObstacleType::truck:
-    case ObstacleType::bus: return {0.45, 0.25, 0.65};
-    case ObstacleType::pedestrian: return {0.90, 0.55, 0.05};
-    case ObstacleType::bicycle:
-    case ObstacleType::motorcycle: return {0.10, 0.60, 0.55};
-    default: return {0.35, 0.35, 0.35};
-  }
 }
 
 namespace {
@@ -118,9 +163,9 @@ void draw_road(const Ctx& cr, const View& v, const scenario::Scenario& sc) {
         const auto& l = sc.lanelet(ref);
         polygon_path(cr, v, core::lanelet_polygon(l.left_bound, l.right_bound));
       }
-      cr->set_source_rgba(0.15, 0.70, 0.25, 0.35);
+      set_colour(cr, colours::goal, 0.35);
       cr->fill_preserve();
-      cr->set_source_rgb(0.10, 0.50, 0.15);
+      set_colour(cr, colours::goal_edge);
       cr->set_line_width(1.5);
       cr->stroke();
     }

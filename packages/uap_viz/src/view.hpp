@@ -22,6 +22,8 @@ struct Rgb {
   double r, g, b;
 };
 
+inline void set_colour(const Ctx& cr, const Rgb& c, double alpha = 1.0) { cr->set_source_rgba(c.r, c.g, c.b, alpha); }
+
 /// World (m, y up) to picture (px, y down): px = origin_x + (x - x0) scale, py = origin_y - (y - y0) scale.
 class View {
  public:
@@ -43,11 +45,51 @@ class View {
   int width_ = 0, height_ = 0;
 };
 
+/// One colour per meaning, in every picture: the ego red, obstacles blue (their predictions a
+/// lighter blue), goals green, the route brown; candidate tiers teal (valid), orange (collision
+/// check failed), purple (off road), grey (infeasible); the chosen trajectory black; the obstacle
+/// of a collision outlined yellow.
+namespace colours {
+inline constexpr Rgb ego{0.85, 0.10, 0.10};
+inline constexpr Rgb obstacle{0.16, 0.38, 0.75};
+inline constexpr Rgb obstacle_edge{0.05, 0.15, 0.40};
+inline constexpr Rgb static_obstacle{0.35, 0.35, 0.35};
+inline constexpr Rgb unseen{0.93, 0.93, 0.93};
+inline constexpr Rgb prediction{0.35, 0.62, 0.98};
+inline constexpr Rgb goal{0.15, 0.70, 0.25};
+inline constexpr Rgb goal_edge{0.10, 0.50, 0.15};
+inline constexpr Rgb route{0.55, 0.35, 0.15};
+inline constexpr Rgb valid{0.00, 0.55, 0.62};
+inline constexpr Rgb collision_check_failed{0.95, 0.55, 0.00};
+inline constexpr Rgb off_road{0.60, 0.20, 0.70};
+inline constexpr Rgb infeasible{0.55, 0.55, 0.55};
+inline constexpr Rgb chosen{0.0, 0.0, 0.0};
+inline constexpr Rgb collision{0.95, 0.80, 0.00};
+}  // namespace colours
+
+/// Round tick positions covering [lo, hi]: multiples of a step of 1, 2 or 5 x 10^k, at most
+/// `max_ticks` of them (lo <= hi; a zero-width range gets one tick).
+[[nodiscard]] std::vector<double> round_ticks(double lo, double hi, int max_ticks);
+/// A tick label: as few decimals as the step needs ("0.25", "10", "1.5"); steps below 10^-3
+/// in %g form ("5e-05").
+[[nodiscard]] std::string tick_label(double value, double step);
+/// The longest of 1, 2, 5 x 10^k m that fits in `max_px` at `px_per_m` (at least 1 cm).
+[[nodiscard]] double scale_bar_m(double px_per_m, double max_px);
+/// A scale bar with its length ("20 m") at (x, y) (left end, picture px).
+void draw_scale_bar(const Ctx& cr, double x, double y, double px_per_m, double max_px);
+
+/// A time series of a plot: y at t; y < 0 where it was not computed.
+struct Series {
+  std::vector<double> t, y;
+};
+/// The first series before `k` equal to series[k] in every point (drawn dashed over it so both
+/// stay visible), -1 when none is.
+[[nodiscard]] int identical_series(const std::vector<Series>& series, std::size_t k);
+
 void polygon_path(const Ctx& cr, const View& v, const core::Polygon2& p);
 void polyline_path(const Ctx& cr, const View& v, const std::vector<core::Vec2>& p);
 void trajectory_path(const Ctx& cr, const View& v, const core::Trajectory& t);
 void draw_text(const Ctx& cr, double x, double y, const std::string& s, double size);
-[[nodiscard]] Rgb obstacle_colour(core::ObstacleType t);
 
 /// The road surface (grey), the lane bounds by their markings (dashed / solid / broad), and every
 /// planning problem's goal region (translucent green: shapes and goal lanelets).

@@ -7,7 +7,10 @@
 
 #include <cairomm/surface.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <utility>
+#include <vector>
 #include <filesystem>
 #include <unistd.h>
 
@@ -15,6 +18,45 @@ namespace uap::viz {
 namespace {
 
 namespace fs = std::filesystem;
+
+TEST(Axes, RoundTicksAreMultiplesOfOneTwoOrFiveTimesAPowerOfTen) {
+  for (const auto& [lo, hi] : {std::pair{0.0, 7.3}, {0.0, 0.043}, {0.0, 12.6}, {0.0, 1234.0}, {-3.0, 3.0}}) {
+    const std::vector<double> t = round_ticks(lo, hi, 6);
+    ASSERT_GE(t.size(), 2u) << lo << " " << hi;
+    ASSERT_LE(t.size(), 6u) << lo << " " << hi;
+    const double step = t[1] - t[0];
+    const double mantissa = step / std::pow(10.0, std::floor(std::log10(step) + 1e-12));
+    EXPECT_TRUE(std::abs(mantissa - 1) < 1e-9 || std::abs(mantissa - 2) < 1e-9 || std::abs(mantissa - 5) < 1e-9)
+        << "step " << step;
+    for (const double x : t) {
+      EXPECT_NEAR(x / step, std::round(x / step), 1e-9);
+      EXPECT_GE(x, lo - 1e-12);
+      EXPECT_LE(x, hi + 1e-12);
+    }
+    EXPECT_LT(hi - t.back(), step + 1e-12);  // the last tick is within a step of the top
+  }
+  EXPECT_EQ(round_ticks(0.0, 7.3, 6), (std::vector<double>{0, 2, 4, 6}));
+  EXPECT_EQ(tick_label(0.25, 0.05), "0.25");
+  EXPECT_EQ(tick_label(10.0, 5.0), "10");
+  EXPECT_EQ(tick_label(1.5, 0.5), "1.5");
+  EXPECT_EQ(tick_label(5e-5, 5e-5), "5e-05");
+  EXPECT_EQ(tick_label(-0.0, 0.1), "0.0");
+}
+
+TEST(Axes, TheScaleBarIsTheLongestRoundLengthThatFits) {
+  EXPECT_DOUBLE_EQ(scale_bar_m(10.0, 120.0), 10.0);  // 10 px/m: 10 m = 100 px, 20 m would be 200 px
+  EXPECT_DOUBLE_EQ(scale_bar_m(2.0, 120.0), 50.0);
+  EXPECT_DOUBLE_EQ(scale_bar_m(0.5, 120.0), 200.0);
+  EXPECT_DOUBLE_EQ(scale_bar_m(40.0, 120.0), 2.0);
+}
+
+TEST(Axes, AnIdenticalSeriesIsFoundToBeDrawnDashed) {
+  const Series a{{0, 0.1, 0.2}, {1, 2, 3}}, b{{0, 0.1, 0.2}, {1, 2, 3.0001}};
+  const std::vector<Series> s{a, b, a};
+  EXPECT_EQ(identical_series(s, 0), -1);
+  EXPECT_EQ(identical_series(s, 1), -1);
+  EXPECT_EQ(identical_series(s, 2), 0);
+}
 
 TEST(View, FitMapsTheGrownBoxBelowTheTitleWithYUp) {
   // 100 m x 50 m, 5 m margin each side: 110 x 60 m into at most 1100 x 1200 px -> 10 px/m.

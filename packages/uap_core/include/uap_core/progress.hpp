@@ -21,9 +21,13 @@ class ProgressBar {
   ProgressBar(std::ostream* out, int total, std::string label, bool interactive);
   ProgressBar(std::ostream* out, int total, std::string label);
   static constexpr double kLogInterval_s = 30.0;
-  void update(int done);
+  /// `detail` (optional) follows the bar on its line, e.g. a training loss.
+  void update(int done, const std::string& detail = {});
   /// update() at a given elapsed time (what update() passes from its clock; tests pass their own).
-  void update_at(int done, double elapsed_s);
+  void update_at(int done, double elapsed_s, const std::string& detail = {});
+  /// A line of its own (e.g. "model x: done") that the bar does not overwrite; the next update
+  /// draws the bar again below it.
+  void message(const std::string& line);
   /// Ends the bar's line (interactive) once.
   void finish();
   ~ProgressBar();
@@ -38,6 +42,7 @@ class ProgressBar {
   int last_decile_ = -1;
   double last_line_s_ = 0.0;
   bool finished_ = false;
+  bool drawn_ = false;  // a bar is on the current line (interactive)
   std::chrono::steady_clock::time_point t0_;
 };
 
