@@ -34,3 +34,4 @@ uap_add_tests(TESTS test_simulator test_perception test_witness test_methods LIB
 
 uap_add_benchmark(bench_sim LIBS uap_sim)
 uap_add_benchmark(bench_cycle LIBS uap_risk::uap_risk uap_sampling_planner::uap_sampling_planner)
+uap_add_benchmark(bench_full_cycle LIBS uap_sim uap_prediction::uap_prediction)
