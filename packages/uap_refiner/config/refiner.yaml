@@ -15,6 +15,8 @@ refiner:
   ipopt_options_file: ""
   max_iter: 0                          # Ipopt max_iter; 0 = the options file's (built-in 40)
   max_cpu_time_s: 0.0                  # Ipopt max_cpu_time [s]; 0 = the options file's (built-in 0.15)
+  warm_start_previous: true            # start from the previous cycle's solution shifted one step (primal + dual)
+  warm_start_mu_init: 0.001            # Ipopt mu_init of such a warm-started solve
   weights:                             # cost weights, summed over the planned steps
     speed: 0.1                         # (v_k - v_des)^2 per step [1/(m/s)^2]
     mean_speed: 10.0                   # (mean_k v_k - v_des)^2, the smooth mirror of C_t [1/(m/s)^2]

@@ -115,6 +115,12 @@ RefinerConfig refiner_config_from_yaml(const YAML::Node& node) {
          if (c.max_iter < 0) throw std::invalid_argument("refiner config: '" + k + "' must be >= 0");
        }},
       {"max_cpu_time_s", [&](const YAML::Node& v, const std::string& k) { c.max_cpu_time_s = non_negative(v, k); }},
+      {"warm_start_previous", [&](const YAML::Node& v, const std::string& k) { c.warm_start_previous = read<bool>(v, k); }},
+      {"warm_start_mu_init",
+       [&](const YAML::Node& v, const std::string& k) {
+         c.warm_start_mu_init = non_negative(v, k);
+         if (!(c.warm_start_mu_init > 0.0)) throw std::invalid_argument("refiner config: '" + k + "' must be > 0");
+       }},
       {"weights", [&](const YAML::Node& v, const std::string&) { apply(v, weights, "weights."); }},
       {"risk", [&](const YAML::Node& v, const std::string&) { apply(v, risk, "risk."); }},
       {"comparison", [&](const YAML::Node& v, const std::string&) { apply(v, comparison, "comparison."); }},

@@ -1,6 +1,7 @@
 // RefinerNlp: objective, constraints and their exact first and second derivatives.
 #include "uap_refiner/nlp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <utility>
@@ -62,6 +63,8 @@ void RefinerNlp::set_problem(RefinerProblem problem) {
   solution_.clear();
   final_objective_ = 0.0;
   iterations_ = 0;
+  final_point_ = {};
+  start_point_ = {};
   risk_by_step_.assign(static_cast<std::size_t>(problem_.N + 1), {});
   for (std::size_t i = 0; i < problem_.risk.size(); ++i) {
     const int k = problem_.risk[i].step;
@@ -115,9 +118,23 @@ bool RefinerNlp::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Numb
   return true;
 }
 
-bool RefinerNlp::get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number*,
-                                    Ipopt::Number*, Ipopt::Index, bool init_lambda, Ipopt::Number*) {
-  if (!init_x || init_z || init_lambda || n != num_vars()) return false;
+bool RefinerNlp::get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_L,
+                                    Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) {
+  if (n != num_vars() || m != num_constraints()) return false;
+  const NlpPoint& w = start_point_;
+  const bool warm = w.x.size() == static_cast<std::size_t>(n) && w.z_l.size() == static_cast<std::size_t>(n) &&
+                    w.z_u.size() == static_cast<std::size_t>(n) && w.lambda.size() == static_cast<std::size_t>(m);
+  if ((init_z || init_lambda) && !warm) return false;  // multipliers only with a warm point
+  if (warm) {
+    if (init_x) std::copy(w.x.begin(), w.x.end(), x);
+    if (init_z) {
+      std::copy(w.z_l.begin(), w.z_l.end(), z_L);
+      std::copy(w.z_u.begin(), w.z_u.end(), z_U);
+    }
+    if (init_lambda) std::copy(w.lambda.begin(), w.lambda.end(), lambda);
+    return true;
+  }
+  if (!init_x) return false;
   const auto& p = problem_;
   for (int k = 0; k <= p.N; ++k) {
     const core::State& s = k == 0 ? p.initial : p.warm[static_cast<std::size_t>(k)];
@@ -376,12 +393,46 @@ void RefinerNlp::set_time_limit(double seconds) {
 }
 
 void RefinerNlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x,
-                                   const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*,
-                                   const Ipopt::Number*, Ipopt::Number obj_value, const Ipopt::IpoptData*,
-                                   Ipopt::IpoptCalculatedQuantities*) {
+                                   const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
+                                   const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number obj_value,
+                                   const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) {
   status_ = status;
   solution_.assign(x, x + n);
   final_objective_ = obj_value;
+  final_point_.x = solution_;
+  final_point_.z_l.assign(z_L, z_L + n);
+  final_point_.z_u.assign(z_U, z_U + n);
+  final_point_.lambda.assign(lambda, lambda + m);
+}
+
+NlpPoint shifted_by_one_step(const NlpPoint& prev, int N, double dt_s) {
+  const auto n = static_cast<std::size_t>(RefinerNlp::kVarsPerStep * N + 5);
+  const auto m = static_cast<std::size_t>(7 * N + 1);
+  if (N < 2 || prev.x.size() != n || prev.z_l.size() != n || prev.z_u.size() != n || prev.lambda.size() != m) return {};
+  NlpPoint out = prev;
+  for (const auto* v : {&prev.x, &prev.z_l, &prev.z_u}) {
+    std::vector<double>& o = v == &prev.x ? out.x : v == &prev.z_l ? out.z_l : out.z_u;
+    // states of steps 0..N-1 and inputs of steps 0..N-2 from the next step; the last inputs repeat
+    for (int k = 0; k < N; ++k) {
+      for (int q = X; q <= V; ++q) o[static_cast<std::size_t>(var(k, q))] = (*v)[static_cast<std::size_t>(var(k + 1, q))];
+      if (k + 1 < N) {
+        for (int q = A; q <= K; ++q) o[static_cast<std::size_t>(var(k, q))] = (*v)[static_cast<std::size_t>(var(k + 1, q))];
+      }
+    }
+  }
+  // the last state: one Euler step of the kinematic bicycle from the previous last state
+  const auto at = [&](int k, int q) { return prev.x[static_cast<std::size_t>(var(k, q))]; };
+  const double psi = at(N, PSI), v = at(N, V), a = at(N - 1, A), kap = at(N - 1, K);
+  out.x[static_cast<std::size_t>(var(N, X))] = at(N, X) + dt_s * v * std::cos(psi);
+  out.x[static_cast<std::size_t>(var(N, Y))] = at(N, Y) + dt_s * v * std::sin(psi);
+  out.x[static_cast<std::size_t>(var(N, PSI))] = psi + dt_s * v * kap;
+  out.x[static_cast<std::size_t>(var(N, V))] = std::max(0.0, v + dt_s * a);
+  for (int k = 0; k + 1 < N; ++k) {
+    for (int r = 0; r < 7; ++r) {
+      out.lambda[static_cast<std::size_t>(7 * k + r)] = prev.lambda[static_cast<std::size_t>(7 * (k + 1) + r)];
+    }
+  }
+  return out;
 }
 
 }  // namespace uap::refiner

@@ -66,7 +66,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt_application(const RefinerCon
   // built-in defaults = third_party_configs/ipopt/ipopt.opt (used when no file is named)
   o->SetStringValue("hessian_approximation", "exact");
   o->SetStringValue("linear_solver", "mumps");
-  o->SetStringValue("mu_strategy", "adaptive");
+  o->SetStringValue("mu_strategy", "monotone");
   o->SetIntegerValue("max_iter", 40);
   o->SetNumericValue("max_cpu_time", 0.15);
   o->SetNumericValue("tol", 1e-6);
@@ -127,9 +127,14 @@ double take_time_limit(Ipopt::IpoptApplication& app) {
 struct Refiner::Solver {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   // The NLP of the last solve: re-solved with ReOptimizeTNLP and warm_start_same_structure while
-  // N is unchanged, which skips MUMPS's symbolic analysis (the structure is fixed by N).
+  // N is unchanged: Ipopt keeps the TNLP adapter's index maps and allocations (the structure is
+  // fixed by N). It still repeats MUMPS's symbolic analysis every solve (3.11 has no option against it).
   Ipopt::SmartPtr<RefinerNlp> nlp;
   double time_limit_s = 0.15;  // per solve, enforced by RefinerNlp's iteration callback
+  // The last accepted solve (RefinerConfig::warm_start_previous): its point and start time.
+  NlpPoint last;
+  double last_t0_s = 0.0;
+  int last_N = -1;
 };
 
 namespace {
@@ -172,16 +177,33 @@ RefineResult Refiner::solve(const RefinerProblem& problem, const core::Trajector
   const std::lock_guard<std::mutex> lock(ipopt_mutex());
   Ipopt::SmartPtr<RefinerNlp>& nlp = solver_->nlp;
   const bool same_structure = IsValid(nlp) && nlp->problem().N == problem.N;
+  // The previous cycle's solution one step on, when it was this problem's predecessor.
+  NlpPoint start;
+  if (config_.warm_start_previous && solver_->last_N == problem.N &&
+      std::abs(problem.initial.t_s - (solver_->last_t0_s + problem.dt_s)) < 1e-6) {
+    start = shifted_by_one_step(solver_->last, problem.N, problem.dt_s);
+  }
+  const bool warm = !start.empty();
+  r.warm_started = warm;
+  Ipopt::OptionsList& options = *solver_->app->Options();
+  options.SetStringValue("warm_start_init_point", warm ? "yes" : "no");
+  options.SetNumericValue("mu_init", warm ? config_.warm_start_mu_init : 0.1);
+  if (warm) {
+    options.SetNumericValue("warm_start_bound_push", 1e-6);
+    options.SetNumericValue("warm_start_mult_bound_push", 1e-6);
+  }
   try {
     if (same_structure) {
       nlp->set_problem(problem);
+      nlp->set_start_point(std::move(start));
       nlp->set_time_limit(solver_->time_limit_s);
-      solver_->app->Options()->SetStringValue("warm_start_same_structure", "yes");
+      options.SetStringValue("warm_start_same_structure", "yes");
       status = solver_->app->ReOptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
     } else {
       nlp = new RefinerNlp(problem);
+      nlp->set_start_point(std::move(start));
       nlp->set_time_limit(solver_->time_limit_s);
-      solver_->app->Options()->SetStringValue("warm_start_same_structure", "no");
+      options.SetStringValue("warm_start_same_structure", "no");
       status = solver_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
     }
   } catch (const std::exception&) {
@@ -196,7 +218,11 @@ RefineResult Refiner::solve(const RefinerProblem& problem, const core::Trajector
   bool finite = z.size() == static_cast<std::size_t>(nlp->num_vars());
   for (double v : z) finite = finite && std::isfinite(v);
   const bool converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  solver_->last_N = -1;
   if (converged && finite) {
+    solver_->last = nlp->final_point();
+    solver_->last_t0_s = problem.initial.t_s;
+    solver_->last_N = problem.N;
     r.accepted = true;
     r.trajectory.dt_s = problem.dt_s;
     r.trajectory.states.resize(static_cast<std::size_t>(problem.N + 1));

@@ -6,6 +6,8 @@
 
 #include <coin/IpJournalist.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -80,6 +82,43 @@ TEST_P(DerivativeCheck, FirstAndSecondOrderAgreeWithFiniteDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(RandomInstances, DerivativeCheck, ::testing::Values(1U, 2U, 3U));
+
+TEST(RefinerNlp, ShiftingAPointByOneStepMovesEveryStepsValuesForward) {
+  const int N = 4;
+  const int n = RefinerNlp::kVarsPerStep * N + 5, m = 7 * N + 1;
+  NlpPoint p;
+  for (int i = 0; i < n; ++i) {
+    p.x.push_back(i);
+    p.z_l.push_back(1000 + i);
+    p.z_u.push_back(2000 + i);
+  }
+  for (int j = 0; j < m; ++j) p.lambda.push_back(3000 + j);
+  const int V = 6;  // per step: x, y, yaw, v, a, kappa
+  p.x[V * N + 3] = 10.0;  // the last speed, for the Euler step
+  const NlpPoint q = shifted_by_one_step(p, N, 0.1);
+  ASSERT_EQ(q.x.size(), p.x.size());
+  for (int k = 0; k < N; ++k) {
+    for (int s = 0; s < 4; ++s) EXPECT_EQ(q.x[V * k + s], p.x[V * (k + 1) + s]) << k << " " << s;  // states
+    for (int s = 4; s < 6; ++s) {  // inputs: from the next step, the last ones repeated
+      EXPECT_EQ(q.x[V * k + s], p.x[V * std::min(k + 1, N - 1) + s]) << k << " " << s;
+      EXPECT_EQ(q.z_l[V * k + s], p.z_l[V * std::min(k + 1, N - 1) + s]);
+    }
+  }
+  // the last state: one Euler step on from the previous last one (x += dt v cos yaw, v += dt a)
+  const double yaw = p.x[V * N + 2], a = p.x[V * (N - 1) + 4];
+  EXPECT_DOUBLE_EQ(q.x[V * N + 0], p.x[V * N + 0] + 0.1 * 10.0 * std::cos(yaw));
+  EXPECT_DOUBLE_EQ(q.x[V * N + 3], 10.0 + 0.1 * a);
+  EXPECT_EQ(q.x[n - 1], p.x[n - 1]);  // the mean speed stays
+  for (int k = 0; k + 1 < N; ++k) {
+    for (int r = 0; r < 7; ++r) EXPECT_EQ(q.lambda[7 * k + r], p.lambda[7 * (k + 1) + r]);
+  }
+  EXPECT_EQ(q.lambda[7 * (N - 1)], p.lambda[7 * (N - 1)]);  // the last rows repeat
+  EXPECT_EQ(q.lambda[m - 1], p.lambda[m - 1]);
+  // a point of another size is no start
+  EXPECT_TRUE(shifted_by_one_step(p, N + 1, 0.1).empty());
+  p.lambda.pop_back();
+  EXPECT_TRUE(shifted_by_one_step(p, N, 0.1).empty());
+}
 
 TEST(RefinerNlp, SizesMatchTheLayout) {
   const core::ReferencePath ref = test::straight_path();

@@ -200,6 +200,53 @@ TEST(Refiner, ReSolvingGivesTheSameTrajectoryAsAFreshRefiner) {
   }
 }
 
+/// Constant speed along the ego's heading (+x) from the ego, `steps` steps.
+core::Trajectory straight_from(const core::State& ego, int steps) {
+  core::Trajectory t;
+  for (int k = 0; k <= steps; ++k) {
+    core::State s = ego;
+    s.t_s = ego.t_s + k * 0.1;
+    s.x = ego.x + ego.v * k * 0.1;
+    s.a = s.curvature = 0.0;
+    t.states.push_back(s);
+  }
+  return t;
+}
+
+TEST(Refiner, WarmStartFromThePreviousSolutionReachesTheSameTrajectoryInFewerIterations) {
+  // A receding horizon of 8 cycles, each from the state the previous cycle's plan reached: a
+  // refiner started from its previous solution shifted by one step (primal and dual) converges to
+  // what the cold one finds, in fewer Ipopt iterations over the run.
+  const core::ReferencePath ref = test::straight_path();
+  const core::PredictionSet none;
+  RefinerConfig cold_cfg = test_config(), warm_cfg = test_config();
+  cold_cfg.warm_start_previous = false;
+  warm_cfg.warm_start_previous = true;
+  const Refiner cold(cold_cfg), warm(warm_cfg);
+  core::PlanningContext ctx = test::context(ref, &none, 8.0, 1.0);  // 1 m beside the reference, slow
+  int cold_iterations = 0, warm_iterations = 0;
+  for (int cycle = 0; cycle < 8; ++cycle) {
+    const core::Trajectory start = straight_from(ctx.ego, 30);
+    const RefineResult c = cold.refine(ctx, start, 12.0);
+    const RefineResult w = warm.refine(ctx, start, 12.0);
+    ASSERT_TRUE(c.accepted && w.accepted) << cycle << ": " << c.ipopt_status << " " << w.ipopt_status;
+    EXPECT_FALSE(c.warm_started);
+    EXPECT_EQ(w.warm_started, cycle > 0) << cycle;
+    cold_iterations += c.iterations;
+    warm_iterations += w.iterations;
+    for (std::size_t k = 0; k < c.trajectory.states.size(); ++k) {
+      EXPECT_NEAR(c.trajectory.states[k].x, w.trajectory.states[k].x, 2e-3) << cycle << " " << k;
+      EXPECT_NEAR(c.trajectory.states[k].y, w.trajectory.states[k].y, 2e-3) << cycle << " " << k;
+      EXPECT_NEAR(c.trajectory.states[k].v, w.trajectory.states[k].v, 2e-3) << cycle << " " << k;
+    }
+    ctx.ego = c.trajectory.states[1];  // the ego executes the plan's first step
+  }
+  EXPECT_LT(warm_iterations, cold_iterations);
+  // A cycle that does not follow the last solve by one step starts cold.
+  ctx.ego.t_s += 0.5;
+  EXPECT_FALSE(warm.refine(ctx, straight_from(ctx.ego, 30), 12.0).warm_started);
+}
+
 TEST(Refiner, ImpossibleCorridorFallsBackToTheWarmStart) {
   const core::ReferencePath ref = test::straight_path();
   const core::PlanningContext ctx = test::context(ref, nullptr, 10.0);

@@ -68,6 +68,11 @@ struct RefinerConfig {
   std::string ipopt_options_file;
   int max_iter = 0;                  ///< Ipopt max_iter; 0 = the options file's (or built-in 40)
   double max_cpu_time_s = 0.0;       ///< Ipopt max_cpu_time [s]; 0 = the options file's (or built-in 0.15)
+  /// Start each solve from the previous cycle's solution shifted by one step (primal, bound
+  /// multipliers and constraint multipliers; Ipopt's warm_start_init_point) when the previous solve
+  /// was accepted one step earlier with the same N; otherwise from the sampled trajectory.
+  bool warm_start_previous = true;
+  double warm_start_mu_init = 1e-3;  ///< mu_init of a warm-started solve (Ipopt's default 0.1 undoes the start)
 };
 
 /// Reads the keys present in `node` over the defaults; throws std::invalid_argument naming the key

@@ -7,15 +7,28 @@
 
 #include <coin/IpTNLP.hpp>
 
+#include <utility>
 #include <vector>
 
 namespace uap::refiner {
 
+/// A primal-dual point of a RefinerNlp (x, bound multipliers z_L / z_U, constraint multipliers).
+struct NlpPoint {
+  std::vector<double> x, z_l, z_u, lambda;
+  [[nodiscard]] bool empty() const { return x.empty(); }
+};
+
+/// `previous` (a solution of an NLP with N steps, planned from t0) moved to start one step later:
+/// step k takes step k + 1's values, the last state is one Euler step on from the previous last
+/// one with its inputs held, the last inputs and constraint rows repeat. Empty when `previous` does
+/// not have the sizes of N steps.
+[[nodiscard]] NlpPoint shifted_by_one_step(const NlpPoint& previous, int N, double dt_s);
+
 class RefinerNlp : public Ipopt::TNLP {
  public:
   explicit RefinerNlp(RefinerProblem problem);
-  /// Replaces the problem (same N keeps the NLP's structure, so Ipopt can re-solve it without a
-  /// new symbolic factorisation) and clears the last results.
+  /// Replaces the problem (same N keeps the NLP's structure, so Ipopt can re-solve it with
+  /// ReOptimizeTNLP) and clears the last results and the start point.
   void set_problem(RefinerProblem problem);
   /// Stops the solve (User_Requested_Stop, time_limit_hit()) at the first iteration that ends
   /// after the calling thread has used `seconds` of CPU time since this call; <= 0 disables.
@@ -38,6 +51,11 @@ class RefinerNlp : public Ipopt::TNLP {
   [[nodiscard]] const std::vector<double>& solution() const { return solution_; }
   [[nodiscard]] double final_objective() const { return final_objective_; }
   [[nodiscard]] int iterations() const { return iterations_; }
+  /// The last solve's primal-dual point (empty before one finished).
+  [[nodiscard]] const NlpPoint& final_point() const { return final_point_; }
+  /// The point the next solve starts from (x, and the multipliers when Ipopt asks for them with
+  /// warm_start_init_point); cleared by set_problem. Ignored when its sizes do not fit.
+  void set_start_point(NlpPoint point) { start_point_ = std::move(point); }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override;
@@ -71,6 +89,8 @@ class RefinerNlp : public Ipopt::TNLP {
   std::vector<std::vector<int>> risk_by_step_;  // indices into problem_.risk per step
   Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
   std::vector<double> solution_;
+  NlpPoint final_point_;
+  NlpPoint start_point_;
   double final_objective_ = 0.0;
   int iterations_ = 0;
   double deadline_s_ = 0.0;  // thread CPU time

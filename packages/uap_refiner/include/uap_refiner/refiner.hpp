@@ -17,6 +17,7 @@ struct RefineResult {
   std::string reason;           ///< "" when accepted; "nlp_failed" or "cpu_limit" otherwise
   std::string ipopt_status;     ///< Ipopt's ApplicationReturnStatus by name (e.g. "Solve_Succeeded")
   int iterations = 0;
+  bool warm_started = false;    ///< started from the previous solution (RefinerConfig::warm_start_previous)
   double solve_ms = 0.0;        ///< wall time of build + solve
   double objective = 0.0;       ///< final NLP objective (when Ipopt returned one)
 };
