@@ -258,7 +258,20 @@ std::filesystem::path MethodRegistry::default_file() {
 
 const MethodSpec& MethodRegistry::spec(const std::string& name) const {
   for (const auto& m : methods_) {
-    if (m.name == name) return m;
+    if (m.name != name) continue;
+    // An unregistered type is the file's error, found before anything runs (not an error row per
+    // scenario later).
+    auto& r = registries();
+    const auto check = [&](const char* what, const std::string& type, const auto& factories) {
+      if (factories.count(type) == 0) {
+        throw std::invalid_argument(file_.string() + ": method " + name + ": " + what + " type '" + type +
+                                    "' is not available (have: " + known_keys(factories) + ")");
+      }
+    };
+    check("planner", m.planner, r.planners);
+    check("predictor", m.predictor, r.predictors);
+    check("risk model", m.risk, r.risks);
+    return m;
   }
   std::string known;
   for (const auto& m : methods_) known += (known.empty() ? "" : ", ") + m.name;

@@ -233,15 +233,18 @@ TEST_F(BadInputs, AMethodErrorIsPrefixedOnce) {
   std::ofstream(tmp_ / "methods.yaml") << "methods:\n  cv:\n    planner: nowhere\n    predictor: cv\n    risk: sau\n";
   const std::string f = scenario("valid_minimal.xml").string();
   expect_bad("compare " + f + " --method cv --methods " + (tmp_ / "methods.yaml").string() + " --out " + (tmp_ / "cmp").string(),
-             {f, "method cv: planner type 'nowhere' is not available"}, {tmp_ / "cmp"}, {"method cv: method cv:"});
+             {(tmp_ / "methods.yaml").string() + ": method cv: planner type 'nowhere' is not available"}, {tmp_ / "cmp"},
+             {"method cv: method cv:"});
 }
 
 TEST_F(BadInputs, AnUnknownPredictorTypeIsNamed) {
-  // The message names the method and the type but not the methods file: uap_sim's instantiate
-  // (bad_inputs/README.md, open), and evaluate still turns it into error rows.
+  // The methods file, the method and the type; evaluate stops before running anything (was: the
+  // file unnamed and evaluate's `error` rows, exit 1).
   const std::string f = scenario("valid_minimal.xml").string();
-  const std::string m = " --methods " + (kCatalogue / "yaml" / "methods_unknown_type.yaml").string();
-  const std::vector<std::string> parts = {"method cv", "predictor type 'constant_velocity_typo' is not available (have: "};
+  const fs::path file = kCatalogue / "yaml" / "methods_unknown_type.yaml";
+  const std::string m = " --methods " + file.string();
+  const std::vector<std::string> parts = {file.string() + ": method cv: predictor type 'constant_velocity_typo' is not available (have: "};
+  expect_bad("evaluate --quiet --scenarios " + f + " --method cv" + m + " --out " + (tmp_ / "ev").string(), parts, {tmp_ / "ev"});
   expect_bad("run " + f + " --method cv" + m + " --render " + (tmp_ / "run").string(), parts, {tmp_ / "run"});
   expect_bad("compare " + f + " --method cv" + m + " --out " + (tmp_ / "cmp").string(), parts, {tmp_ / "cmp"},
              {"method cv: method cv:"});

@@ -69,7 +69,8 @@ class MethodRegistry {
   /// The default file: $UAP_METHODS, ./scenarios/experiments/methods.yaml, then the source tree's.
   [[nodiscard]] static std::filesystem::path default_file();
 
-  /// Throws std::invalid_argument naming the method and listing the known ones.
+  /// Throws std::invalid_argument naming the method and listing the known ones, or naming the
+  /// file, the method and a planner / predictor / risk model type no factory is registered for.
   [[nodiscard]] const MethodSpec& spec(const std::string& name) const;
   [[nodiscard]] std::vector<std::string> names() const;
   [[nodiscard]] const std::filesystem::path& file() const { return file_; }
