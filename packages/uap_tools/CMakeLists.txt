@@ -44,3 +44,18 @@ if(BUILD_TESTING)
     add_dependencies(${t} uap)
   endforeach()
 endif()
+
+# `uap experiments --slurm` on a real one-node cluster: ci/slurm-local starts munge, slurmctld and
+# slurmd around the test and stops them after it. Where Slurm or munge is missing or the daemons do
+# not come up, it exits 77 and ctest reports the test skipped (never passed).
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  _uap_add_executable(test_slurm_cluster test/test_slurm_cluster.cpp "GTest::gtest"
+    "UAP_BINARY=\"$<TARGET_FILE:uap>\";UAP_REPO_ROOT=\"${UAP_REPO_ROOT}\"" "")
+  add_dependencies(test_slurm_cluster uap)
+  # timeout stops the test before ctest's TIMEOUT would kill ci/slurm-local itself (SIGKILL: no trap,
+  # the daemons would stay); on its SIGTERM ci/slurm-local's trap stops the cluster.
+  add_test(NAME test_slurm_cluster
+    COMMAND ${UAP_REPO_ROOT}/ci/slurm-local run timeout --kill-after=10 360 $<TARGET_FILE:test_slurm_cluster>)
+  set_tests_properties(test_slurm_cluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 420)
+endif()

@@ -11,11 +11,14 @@
 #include "uap_experiments/metrics.hpp"
 #include "uap_viz/run_render.hpp"
 #include "uap_experiments/run_log.hpp"
+#include "uap_experiments/slurm.hpp"
 #include "uap_sim/simulator.hpp"
 #include "uap_generator/solution.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -296,11 +299,94 @@ struct ExperimentsArgs {
   bool quiet = false;
   bool tables_only = false;
   std::vector<std::string> suites;
+  bool slurm = false;
+  int array_size = 0;  ///< 0 = one task per cell group
+  std::string partition;
+  std::string time_limit;
+  bool dry_run = false;
 };
 
+// --slurm: the shards as an sbatch array into the shared DIR, then the merge once they all succeeded.
+int submit_experiments(const ExperimentsArgs& a, const experiments::ExperimentPlan& plan) {
+  experiments::SlurmRequest q;
+  q.uap_binary = fs::canonical("/proc/self/exe");
+  // install/bin/uap: the jobs source install/setup.bash (colcon's environment) first
+  const fs::path setup = q.uap_binary.parent_path().parent_path() / "setup.bash";
+  if (fs::exists(setup)) q.setup_script = setup;
+  q.plan = fs::absolute(a.plan).lexically_normal();
+  q.out = fs::absolute(a.out).lexically_normal();
+  if (a.quick) q.options.push_back("--quick");
+  q.options.insert(q.options.end(), {"--jobs", std::to_string(a.jobs)});
+  if (!a.suites.empty()) {
+    std::string list;
+    for (const auto& s : a.suites) list += (list.empty() ? "" : ",") + s;
+    q.options.insert(q.options.end(), {"--suites", list});
+  }
+  if (a.quiet) q.options.push_back("--quiet");
+  q.array_size = a.array_size > 0 ? a.array_size : std::max(1, experiments::experiment_group_count(plan, a.quick));
+  q.cpus_per_task = a.jobs;
+  q.partition = a.partition;
+  q.time_limit = a.time_limit;
+  experiments::check_slurm_request(q);
+  for (const auto& name : a.suites) {
+    if (std::none_of(plan.suites.begin(), plan.suites.end(), [&](const auto& s) { return s.name == name; })) {
+      throw std::invalid_argument("--suites names '" + name + "', which the plan does not have");
+    }
+  }
+  // before anything is written: without sbatch nothing can be submitted
+  if (!a.dry_run) (void)experiments::require_on_path("sbatch");
+  const bool out_existed = fs::exists(q.out);
+  const experiments::SlurmScripts scripts = experiments::write_slurm_scripts(q);
+  const fs::path tables = q.out / (a.quick ? "tables-quick" : "tables");
+  const auto print_scripts = [&] {
+    std::cout << "wrote " << scripts.array.string() << " (" << q.array_size << " array tasks, task i runs --shard i/"
+              << q.array_size << ") and " << scripts.merge.string() << "\n";
+  };
+  // the merge's dependency names the array's job id, which only the first sbatch knows
+  const std::string merge_by_hand = "sbatch --parsable \"--dependency=afterok:${array%%;*}\" " +
+                                    experiments::shell_command_line({scripts.merge.string()});
+  if (a.dry_run) {
+    print_scripts();
+    std::cout << "dry run, nothing submitted; to submit:\n"
+              << "  array=$(" << experiments::shell_command_line(experiments::sbatch_array_command(scripts)) << ")\n"
+              << "  " << merge_by_hand << "\n"
+              << "logs in " << experiments::slurm_dir(q.out).string() << "/; tables in " << tables.string()
+              << "/ once the merge job finished\n";
+    return kOk;
+  }
+  std::string array_id;
+  try {
+    array_id = experiments::submit_sbatch(experiments::sbatch_array_command(scripts));
+  } catch (const std::exception&) {
+    // nothing was submitted: leave nothing behind either
+    std::error_code ec;
+    fs::remove(scripts.array, ec);
+    fs::remove(scripts.merge, ec);
+    fs::remove(experiments::slurm_dir(q.out), ec);  // only when empty
+    if (!out_existed) fs::remove(q.out, ec);
+    throw;
+  }
+  print_scripts();
+  std::string merge_id;
+  try {
+    merge_id = experiments::submit_sbatch(experiments::sbatch_merge_command(scripts, array_id));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string(e.what()) + "; the array job " + array_id +
+                             " was submitted and runs the shards: submit the merge with `array=" + array_id + "; " +
+                             merge_by_hand + "`");
+  }
+  std::cout << "array job " << array_id << " (" << q.array_size << " tasks)\n"
+            << "merge job " << merge_id << " (starts after every task of " << array_id << " succeeded)\n"
+            << "logs in " << experiments::slurm_dir(q.out).string() << "/ (shard-" << array_id << "_<task>.log, merge-"
+            << merge_id << ".log); tables in " << tables.string() << "/ once job " << merge_id << " finished (squeue -j "
+            << array_id << "," << merge_id << ")\n";
+  return kOk;
+}
+
 int run_experiments(const ExperimentsArgs& a) {
-  return run_command("experiments", [&] {
+  return run_command("experiments", [&]() -> int {
     const experiments::ExperimentPlan plan = experiments::load_experiment_plan(a.plan);
+    if (a.slurm) return submit_experiments(a, plan);
     experiments::ExperimentOptions o;
     o.out = a.out;
     o.quick = a.quick;
@@ -420,12 +506,32 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   xp->add_option("--out", x->out, "output folder: cells/, suites/, tables/ (finished cells are reused)")->required();
   xp->add_flag("--quick", x->quick, "a few scenarios per suite and the tables marked quick (CI)");
   add_jobs_option(*xp, x->jobs);
-  xp->add_option("--shard", x->shard, "i/n: run the i-th of n disjoint sets of cell groups (tables show what is present)");
+  CLI::Option* shard =
+      xp->add_option("--shard", x->shard, "i/n: run the i-th of n disjoint sets of cell groups (tables show what is present)");
   xp->add_option("--suites", x->suites, "run only these suites of the plan (comma-separated; the others count as absent)")
       ->delimiter(',');
   xp->add_flag("--quiet", x->quiet, "no progress bars");
-  xp->add_flag("--tables-only", x->tables_only,
-               "compute nothing (no cell, Table 1 or case): write the tables from what DIR holds");
+  CLI::Option* tables_only = xp->add_flag("--tables-only", x->tables_only,
+                                          "compute nothing (no cell, Table 1 or case): write the tables from what DIR holds");
+  CLI::Option* slurm = xp->add_flag("--slurm", x->slurm,
+                                    "submit to Slurm: an sbatch array of shards into DIR, then a merge job (scripts and logs in DIR/slurm/)");
+  slurm->excludes(shard)->excludes(tables_only);
+  const CLI::Validator at_least_one(
+      [](std::string& v) {
+        int n = 0;
+        const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+        if (ec == std::errc() && end == v.data() + v.size() && n >= 1) return std::string();
+        return "must be a whole number >= 1 (array tasks = shards), got '" + v + "'";
+      },
+      "N >= 1");
+  xp->add_option("--array-size", x->array_size, "with --slurm: array tasks = shards (default: one per cell group)")
+      ->check(at_least_one)
+      ->needs(slurm);
+  xp->add_option("--partition", x->partition, "with --slurm: the partition (default: the cluster's)")->needs(slurm);
+  xp->add_option("--time", x->time_limit, "with --slurm: time limit of each job, HH:MM:SS (default: the partition's)")
+      ->needs(slurm);
+  xp->add_flag("--dry-run", x->dry_run, "with --slurm: write the job scripts and print the sbatch commands, submit nothing")
+      ->needs(slurm);
 }
 
 }  // namespace uap::tools
