@@ -56,6 +56,6 @@ if(BUILD_TESTING)
   # timeout stops the test before ctest's TIMEOUT would kill ci/slurm-local itself (SIGKILL: no trap,
   # the daemons would stay); on its SIGTERM ci/slurm-local's trap stops the cluster.
   add_test(NAME test_slurm_cluster
-    COMMAND ${UAP_REPO_ROOT}/ci/slurm-local run timeout --kill-after=10 360 $<TARGET_FILE:test_slurm_cluster>)
-  set_tests_properties(test_slurm_cluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 420)
+    COMMAND ${UAP_REPO_ROOT}/ci/slurm-local run timeout --kill-after=10 900 $<TARGET_FILE:test_slurm_cluster>)
+  set_tests_properties(test_slurm_cluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 960)
 endif()

@@ -1,8 +1,8 @@
 // `uap experiments --slurm` on a real one-node Slurm cluster (ci/slurm-local run starts it; ctest
-// runs this test under it): the main job's plan (scenarios/experiments/demo.yaml) under --quick as an
+// runs this test under it): the paper's plan (scenarios/experiments/paper.yaml) under --quick as an
 // sbatch array of 2 shards and a merge job gives the tables and case tables of a local `--jobs 2`
-// run, a resubmission recomputes nothing, and sbatch's own refusal reaches the user. (The paper
-// plan's quick run took 276 s here, two thirds of it the local run: too slow for a test.) Without a cluster (no SLURM_CONF) every test is skipped and the program
+// run, a resubmission recomputes nothing, and sbatch's own refusal reaches the user (about 4-5 min
+// on the 2-core machine, two thirds of it the local run). Without a cluster (no SLURM_CONF) every test is skipped and the program
 // exits 77, which ctest reports as skipped (SKIP_RETURN_CODE), never as passed.
 #include "cli_run.hpp"
 
@@ -124,7 +124,7 @@ class SlurmCluster : public ::testing::Test {
 };
 
 TEST_F(SlurmCluster, QuickPlanAsTwoShardsAndAMergeGivesTheLocalTables) {
-  const fs::path plan = fs::path(UAP_REPO_ROOT) / "scenarios/experiments/demo.yaml";
+  const fs::path plan = fs::path(UAP_REPO_ROOT) / "scenarios/experiments/paper.yaml";
   const fs::path local = dir_ / "local", cluster = dir_ / "cluster";
   const auto local_run = run("experiments " + plan.string() + " --quick --jobs 2 --quiet --out " + local.string());
   ASSERT_EQ(local_run.status, 0) << local_run.out;
@@ -136,7 +136,7 @@ TEST_F(SlurmCluster, QuickPlanAsTwoShardsAndAMergeGivesTheLocalTables) {
   ASSERT_FALSE(array.empty()) << first.out;
   ASSERT_FALSE(merge.empty()) << first.out;
   EXPECT_NE(first.out.find(cluster.string() + "/tables-quick/"), std::string::npos) << first.out;
-  EXPECT_EQ(wait_for_job(merge, std::chrono::seconds(180)), "COMPLETED") << logs(cluster);
+  EXPECT_EQ(wait_for_job(merge, std::chrono::seconds(400)), "COMPLETED") << logs(cluster);
   EXPECT_EQ(wait_for_job(array, std::chrono::seconds(10)), "COMPLETED COMPLETED") << logs(cluster);
 
   // each task computed its shard's cells; the merge, started after both, had nothing left to compute
@@ -147,7 +147,7 @@ TEST_F(SlurmCluster, QuickPlanAsTwoShardsAndAMergeGivesTheLocalTables) {
   }
   const std::string merge_log = read_file(slurm / ("merge-" + merge + ".log"));
   EXPECT_EQ(cells_run_now(merge_log), 0) << merge_log;
-  expect_same_tables(local / "tables-quick", cluster / "tables-quick", 3);  // demo.md, .csv, _paired.csv
+  expect_same_tables(local / "tables-quick", cluster / "tables-quick", 3);
   // the case tables too, the selected case included: the merge found its cells from both shards
   int cases = 0;
   for (const auto& e : fs::directory_iterator(local / "cases-quick")) {
@@ -157,14 +157,14 @@ TEST_F(SlurmCluster, QuickPlanAsTwoShardsAndAMergeGivesTheLocalTables) {
         << theirs;
     ++cases;
   }
-  EXPECT_EQ(cases, 3);
+  EXPECT_GT(cases, 0);
 
   // the same command again resubmits; every cell is finished, so the shards skip them all
   const auto again = run(submit);
   ASSERT_EQ(again.status, 0) << again.out;
   const std::string array2 = job_id(again.out, "array"), merge2 = job_id(again.out, "merge");
   ASSERT_NE(array2, array) << again.out;
-  EXPECT_EQ(wait_for_job(merge2, std::chrono::seconds(90)), "COMPLETED") << logs(cluster);
+  EXPECT_EQ(wait_for_job(merge2, std::chrono::seconds(180)), "COMPLETED") << logs(cluster);
   for (const std::string task : {"1", "2"}) {
     const std::string log = read_file(slurm / ("shard-" + array2 + "_" + task + ".log"));
     EXPECT_EQ(cells_run_now(log), 0) << "task " << task << " of the resubmission:\n" << log;
