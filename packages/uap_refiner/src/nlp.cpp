@@ -406,20 +406,20 @@ void RefinerNlp::finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, c
 }
 
 NlpPoint shifted_by_one_step(const NlpPoint& prev, int N, double dt_s) {
-  const auto n = static_cast<std::size_t>(RefinerNlp::kVarsPerStep * N + 5);
-  const auto m = static_cast<std::size_t>(7 * N + 1);
+  const auto n = static_cast<std::size_t>(RefinerNlp::vars_for(N));
+  const auto m = static_cast<std::size_t>(RefinerNlp::constraints_for(N));
   if (N < 2 || prev.x.size() != n || prev.z_l.size() != n || prev.z_u.size() != n || prev.lambda.size() != m) return {};
   NlpPoint out = prev;
-  for (const auto* v : {&prev.x, &prev.z_l, &prev.z_u}) {
-    std::vector<double>& o = v == &prev.x ? out.x : v == &prev.z_l ? out.z_l : out.z_u;
-    // states of steps 0..N-1 and inputs of steps 0..N-2 from the next step; the last inputs repeat
+  // states of steps 0..N-1 and inputs of steps 0..N-2 from the next step; the last inputs repeat
+  const auto shift = [N](const std::vector<double>& in, std::vector<double>& o) {
     for (int k = 0; k < N; ++k) {
-      for (int q = X; q <= V; ++q) o[static_cast<std::size_t>(var(k, q))] = (*v)[static_cast<std::size_t>(var(k + 1, q))];
-      if (k + 1 < N) {
-        for (int q = A; q <= K; ++q) o[static_cast<std::size_t>(var(k, q))] = (*v)[static_cast<std::size_t>(var(k + 1, q))];
-      }
+      const int last = k + 1 < N ? K : V;
+      for (int q = X; q <= last; ++q) o[static_cast<std::size_t>(var(k, q))] = in[static_cast<std::size_t>(var(k + 1, q))];
     }
-  }
+  };
+  shift(prev.x, out.x);
+  shift(prev.z_l, out.z_l);
+  shift(prev.z_u, out.z_u);
   // the last state: one Euler step of the kinematic bicycle from the previous last state
   const auto at = [&](int k, int q) { return prev.x[static_cast<std::size_t>(var(k, q))]; };
   const double psi = at(N, PSI), v = at(N, V), a = at(N - 1, A), kap = at(N - 1, K);
@@ -427,11 +427,8 @@ NlpPoint shifted_by_one_step(const NlpPoint& prev, int N, double dt_s) {
   out.x[static_cast<std::size_t>(var(N, Y))] = at(N, Y) + dt_s * v * std::sin(psi);
   out.x[static_cast<std::size_t>(var(N, PSI))] = psi + dt_s * v * kap;
   out.x[static_cast<std::size_t>(var(N, V))] = std::max(0.0, v + dt_s * a);
-  for (int k = 0; k + 1 < N; ++k) {
-    for (int r = 0; r < 7; ++r) {
-      out.lambda[static_cast<std::size_t>(7 * k + r)] = prev.lambda[static_cast<std::size_t>(7 * (k + 1) + r)];
-    }
-  }
+  // constraint rows of step k from step k + 1; the last step's rows and the mean-speed row stay
+  std::copy(prev.lambda.begin() + 7, prev.lambda.begin() + 7 * N, out.lambda.begin());
   return out;
 }
 

@@ -37,8 +37,10 @@ class RefinerNlp : public Ipopt::TNLP {
 
   // variable / constraint layout
   static constexpr int kVarsPerStep = 6;  // x, y, yaw, v, a, kappa
-  [[nodiscard]] int num_vars() const { return kVarsPerStep * problem_.N + 5; }
-  [[nodiscard]] int num_constraints() const { return 7 * problem_.N + 1; }
+  [[nodiscard]] static constexpr int vars_for(int N) { return kVarsPerStep * N + 5; }
+  [[nodiscard]] static constexpr int constraints_for(int N) { return 7 * N + 1; }
+  [[nodiscard]] int num_vars() const { return vars_for(problem_.N); }
+  [[nodiscard]] int num_constraints() const { return constraints_for(problem_.N); }
   /// Index of v_bar, the mean planned speed (the smooth mirror of the sampling planner's C_t).
   [[nodiscard]] int mean_speed_index() const { return kVarsPerStep * problem_.N + 4; }
   [[nodiscard]] const RefinerProblem& problem() const { return problem_; }
