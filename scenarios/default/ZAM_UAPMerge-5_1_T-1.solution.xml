@@ -1,5 +1,5 @@
 <?xml version='1.0' encoding='UTF-8'?>
-<CommonRoadSolution benchmark_id="KS2:SM1:ZAM_UAPMerge-5_1_T-1:2020a" computation_time="0.0" processor_name="uap_sim generator (witness ego)">
+<CommonRoadSolution benchmark_id="KS2:SM1:ZAM_UAPMerge-5_1_T-1:2020a" computation_time="0" processor_name="uap_sim generator (witness ego)">
   <ksTrajectory planningProblem="9000">
     <ksState>
       <x>-4.4710</x>

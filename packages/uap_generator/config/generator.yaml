@@ -57,6 +57,13 @@ generator:
   turn_left_probability: 0.3      # [-]
   turn_right_probability: 0.3     # [-]
   junction_request_distance_m: 45.0  # a vehicle asks for the junction this far before its stop line [m]
+  # --- junction conflicts: priority not given (0 = off; see config/trials/generator_conflicts.yaml)
+  priority_violation_probability: 0.0  # chance that a vehicle whose connector conflicts with the witness's takes the junction anyway [-]
+  violation_witness_decel_mps2: 5.0    # it goes when the witness could just stop at its stop line with this deceleration ... [m/s^2]
+  violation_margin_min_m: 1.0          # ... plus a margin drawn in [min, max] [m]
+  violation_margin_max_m: 8.0          # [m]
+  violation_accel_mps2: 3.0            # the violator's acceleration once it goes [m/s^2]
+  violation_max_distance_m: 12.0       # only a vehicle this close to its own stop line goes [m]
   # --- SAU: per-step control noise
   accel_noise_sigma_mps2: 0.3     # Gaussian noise on the commanded acceleration [m/s^2]
   lateral_noise_sigma_m: 0.03     # stationary σ of the AR(1) lateral offset in the lane [m]

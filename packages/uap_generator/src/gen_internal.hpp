@@ -121,6 +121,7 @@ struct Track {
   std::vector<double> path_heading;
   std::vector<double> yaw;  ///< filled by finish_yaw
   std::vector<RareEvent> rare;
+  std::vector<RareEvent> conflicts;  ///< interactions with the witness (GeneratedScenario::conflicts)
   [[nodiscard]] int last_step() const { return spawn_step + static_cast<int>(pos.size()) - 1; }
   [[nodiscard]] bool alive_at(int k) const { return k >= spawn_step && k <= last_step(); }
 };

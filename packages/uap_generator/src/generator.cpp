@@ -123,6 +123,12 @@ std::vector<Field> fields(GeneratorConfig& c) {
       {"lateral_noise_max_m", &c.lateral_noise_max_m, nullptr},
       {"speed_change_rate_per_s", &c.speed_change_rate_per_s, nullptr},
       {"speed_change_max_mps", &c.speed_change_max_mps, nullptr},
+      {"priority_violation_probability", &c.priority_violation_probability, nullptr},
+      {"violation_witness_decel_mps2", &c.violation_witness_decel_mps2, nullptr},
+      {"violation_margin_min_m", &c.violation_margin_min_m, nullptr},
+      {"violation_margin_max_m", &c.violation_margin_max_m, nullptr},
+      {"violation_accel_mps2", &c.violation_accel_mps2, nullptr},
+      {"violation_max_distance_m", &c.violation_max_distance_m, nullptr},
       {"rare_behaviour_rate", &c.rare_behaviour_rate, nullptr},
       {"hard_brake_decel_mps2", &c.hard_brake_decel_mps2, nullptr},
       {"hard_brake_duration_s", &c.hard_brake_duration_s, nullptr},
@@ -227,6 +233,15 @@ GeneratorConfig load_generator_config(const std::filesystem::path& file) {
       c.junction_goal_step_max < c.goal_step_min || c.max_attempts < 1 ||
       !(c.keep_radius_m >= 0.0)) {
     throw std::runtime_error(file.string() + ": generator: need goal_window_before_steps < goal_step_min <= goal_step_max and junction_goal_step_max, max_attempts >= 1, keep_radius_m >= 0");
+  }
+  if (!(c.priority_violation_probability >= 0.0 && c.priority_violation_probability <= 1.0)) {
+    throw std::runtime_error(file.string() + ": generator: priority_violation_probability must lie in [0, 1], got " +
+                             std::to_string(c.priority_violation_probability));
+  }
+  if (!(c.violation_margin_min_m <= c.violation_margin_max_m) || !(c.violation_witness_decel_mps2 > 0.0)) {
+    throw std::runtime_error(file.string() +
+                             ": generator: need violation_margin_min_m <= violation_margin_max_m and "
+                             "violation_witness_decel_mps2 > 0");
   }
   return c;
 }
@@ -347,6 +362,9 @@ GeneratedScenario generate_scenario(ScenarioKind kind, std::uint64_t seed, const
       for (const auto& r : t.rare) {
         if (r.step < steps) out.rare.push_back(r);
       }
+      for (const auto& r : t.conflicts) {
+        if (r.step < steps) out.conflicts.push_back(r);
+      }
     }
     scenario::PlanningProblem pp;
     pp.id = 9000;
@@ -431,14 +449,19 @@ std::vector<DatasetEntry> generate_dataset(const DatasetRequest& req, std::ostre
         scenario::write_scenario(g.scenario, file);
         write_solution(g.solution, solution_path_for(file));
         std::string rare;
-        for (const auto& r : g.rare) rare += (rare.empty() ? "" : ";") + std::to_string(r.obstacle_id) + ":" + r.behaviour + ":" + std::to_string(r.step);
-        return id + ".xml," + std::string(to_string(kind)) + "," + std::to_string(seed) + "," + std::to_string(g.attempts) + "," + rare;
+        const auto events = [](const std::vector<RareEvent>& list) {
+          std::string text;
+          for (const auto& r : list) text += (text.empty() ? "" : ";") + std::to_string(r.obstacle_id) + ":" + r.behaviour + ":" + std::to_string(r.step);
+          return text;
+        };
+        return id + ".xml," + std::string(to_string(kind)) + "," + std::to_string(seed) + "," + std::to_string(g.attempts) + "," +
+               events(g.rare) + "," + events(g.conflicts);
       },
       [&](int done) { bar.update(done); });
   bar.finish();
   std::vector<DatasetEntry> entries;
   std::ostringstream manifest;
-  manifest << "file,kind,seed,split,attempts,rare_behaviours\n";
+  manifest << "file,kind,seed,split,attempts,rare_behaviours,conflicts\n";
   nlohmann::json split = {{"seed", req.seed}, {"ratio", "3:1:1"}, {"train", nlohmann::json::array()},
                           {"validation", nlohmann::json::array()}, {"test", nlohmann::json::array()},
                           {"with_rare_behaviours", nlohmann::json::array()}};
@@ -446,7 +469,7 @@ std::vector<DatasetEntry> generate_dataset(const DatasetRequest& req, std::ostre
     std::vector<std::string> f;
     std::stringstream ss(lines[static_cast<std::size_t>(i)]);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    while (f.size() < 5) f.emplace_back();
+    while (f.size() < 6) f.emplace_back();
     DatasetEntry e;
     e.file = f[0];
     e.kind = parse_kind(f[1]);
@@ -459,7 +482,7 @@ std::vector<DatasetEntry> generate_dataset(const DatasetRequest& req, std::ostre
       if (a == std::string::npos || b == a) continue;
       e.rare.push_back({std::stoi(r.substr(0, a)), r.substr(a + 1, b - a - 1), std::stoi(r.substr(b + 1))});
     }
-    manifest << e.file << ',' << f[1] << ',' << e.seed << ',' << e.split << ',' << e.attempts << ',' << f[4] << "\n";
+    manifest << e.file << ',' << f[1] << ',' << e.seed << ',' << e.split << ',' << e.attempts << ',' << f[4] << ',' << f[5] << "\n";
     split[e.split].push_back(e.file);
     if (!e.rare.empty()) split["with_rare_behaviours"].push_back(e.file);
     entries.push_back(std::move(e));

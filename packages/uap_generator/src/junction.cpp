@@ -4,6 +4,8 @@
 #include "rare_behaviours.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <utility>
 
 namespace uap::generator::gen {
@@ -13,6 +15,19 @@ Where where_on(const Route& r, double s) {
     if (s >= r.start[i] || i == 0) return {r.lanelets[i], s - r.start[i]};
   }
   return {};
+}
+
+void draw_priority_violation(TrafficState& st, Veh& v) {
+  if (st.c.priority_violation_probability <= 0.0 || st.veh.empty() || !st.veh.front().witness) return;
+  const Junction& J = st.road.junction;
+  const int mine = J.routes[static_cast<std::size_t>(v.route)].connector;
+  const int theirs = J.routes[static_cast<std::size_t>(st.veh.front().route)].connector;
+  if (mine < 0 || theirs < 0) return;
+  const auto it = J.conflicts.find(mine);
+  if (it == J.conflicts.end() || std::find(it->second.begin(), it->second.end(), theirs) == it->second.end()) return;
+  if (!st.rng.chance(st.c.priority_violation_probability)) return;
+  v.violator = true;
+  v.violation_margin = st.rng.uniform(st.c.violation_margin_min_m, st.c.violation_margin_max_m);
 }
 
 double route_limit(const Junction& junction, const Veh& v) {
@@ -64,6 +79,40 @@ bool JunctionTraffic::conflicts_with_any(int connector, const std::vector<int>& 
   return false;
 }
 
+bool JunctionTraffic::try_violate(int self, double dist, int k) {
+  Veh& v = veh_[static_cast<std::size_t>(self)];
+  if (!v.violator || v.violated || dist > c_.violation_max_distance_m) return false;
+  Veh& w = veh_.front();
+  if (!w.witness || !w.alive || !w.holds || w.violated) return false;  // the witness yields once
+  const Route& rw = road_.junction.routes[static_cast<std::size_t>(w.route)];
+  const double dw = rw.stop_s - (w.s + 0.5 * w.len);
+  if (dw < 0.0) return false;  // the witness is in the junction already
+  const double stop_dist = w.v * w.v / (2.0 * c_.violation_witness_decel_mps2);
+  if (dw > stop_dist + v.violation_margin || dw < stop_dist + 0.5) return false;
+  // Nobody else may hold a conflicting connector: the violator ignores the witness only.
+  const int mine = road_.junction.routes[static_cast<std::size_t>(v.route)].connector;
+  const auto it = road_.junction.conflicts.find(mine);
+  if (it != road_.junction.conflicts.end()) {
+    for (const int other : it->second) {
+      const auto h = holders_.find(other);
+      if (h == holders_.end()) continue;
+      for (const int holder : h->second) {
+        if (holder != 0) return false;
+      }
+    }
+  }
+  w.holds = false;
+  w.violated = true;
+  holders_[rw.connector].erase(0);
+  v.holds = true;
+  v.violated = true;
+  v.idm.a = std::max(v.idm.a, c_.violation_accel_mps2);
+  holders_[mine].insert(self);
+  st_.flag_conflict(v, "priority_violation", k);
+  if (std::getenv("UAP_GEN_DEBUG") != nullptr) std::fprintf(stderr, "k %d violation by %d (dist %.1f, v %.1f): witness dw %.1f v %.1f\n", k, self, dist, v.v, dw, w.v);
+  return true;
+}
+
 void JunctionTraffic::step(int k) {
   // Requests, closest to its stop line first; only the first vehicle of a lane may ask.
   std::vector<std::pair<double, int>> order;
@@ -90,6 +139,7 @@ void JunctionTraffic::step(int k) {
     }
     // Fairness: a vehicle waiting at its stop line reserves its connector, so a stream on a
     // conflicting connector cannot starve it (followers that can still stop comfortably wait).
+    if (try_violate(i, dist, k)) continue;
     const bool can_stop = dist > v.v * v.v / (2.0 * c_.idm_comfort_decel_mps2) + 1.0;
     const bool blocked_by_waiting = can_stop && conflicts_with_any(r.connector, waiting);
     if (!blocked_by_waiting && can_acquire(r.connector)) {

@@ -19,6 +19,11 @@ struct Where {
 };
 Where where_on(const Route& r, double s);
 
+/// With `priority_violation_probability`, makes the new vehicle `v` a violator when its connector
+/// conflicts with the witness's (the witness is the first vehicle). Draws nothing when the
+/// probability is 0, so scenarios without conflicts are unchanged.
+void draw_priority_violation(TrafficState& st, Veh& v);
+
 /// The speed limit of `v`'s route where `v` is.
 double route_limit(const Junction& junction, const Veh& v);
 
@@ -39,6 +44,10 @@ class JunctionTraffic {
   [[nodiscard]] Leader junction_leader(int self) const;
   [[nodiscard]] bool can_acquire(int connector) const;
   [[nodiscard]] bool conflicts_with_any(int connector, const std::vector<int>& others) const;
+  /// A violator first in its lane near its stop line takes its connector when the witness, before
+  /// its own stop line on a conflicting connector, could just stop; the witness loses its hold.
+  /// Returns whether `self` went.
+  bool try_violate(int self, double dist, int k);
 };
 
 }  // namespace uap::generator::gen

@@ -1,6 +1,7 @@
 // The traffic simulation's shared state: the IDM law, adding, integrating and recording vehicles.
 #include "traffic_state.hpp"
 
+#include "junction.hpp"
 #include "rare_behaviours.hpp"
 
 #include <algorithm>
@@ -49,6 +50,7 @@ int TrafficState::add_vehicle(Veh v, const VehicleClass& cls, int k) {
   v.track = static_cast<int>(out.tracks.size());
   out.tracks.push_back(std::move(t));
   if (!v.witness) draw_rare_behaviour(*this, v, k);
+  if (!v.witness && road.is_junction) draw_priority_violation(*this, v);
   veh.push_back(v);
   return static_cast<int>(veh.size()) - 1;
 }
@@ -64,6 +66,10 @@ Idm TrafficState::random_idm(bool truck) {
 
 void TrafficState::flag(Veh& v, const char* what, int k) {
   out.tracks[static_cast<std::size_t>(v.track)].rare.push_back({v.id, what, k});
+}
+
+void TrafficState::flag_conflict(Veh& v, const char* what, int k) {
+  out.tracks[static_cast<std::size_t>(v.track)].conflicts.push_back({v.id, what, k});
 }
 
 double TrafficState::noise() { return c.accel_noise_sigma_mps2 * rng.normal(); }

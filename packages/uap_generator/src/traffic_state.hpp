@@ -38,6 +38,9 @@ struct Veh {
   // junctions
   int route = -1;
   bool holds = false;
+  bool violator = false;        ///< takes the junction though the witness holds a conflicting connector
+  double violation_margin = 0.0;  ///< [m] drawn when it became a violator
+  bool violated = false;        ///< has gone (the witness: has yielded to a violator)
   // rare behaviour
   Rare rare = Rare::none;
   int rare_step = -1;
@@ -74,6 +77,8 @@ struct TrafficState {
   Idm random_idm(bool truck);
   /// Records a rare behaviour of `v` starting at step `k` on its track.
   void flag(Veh& v, const char* what, int k);
+  /// Records an interaction with the witness (ordinary traffic, not held out) on `v`'s track.
+  void flag_conflict(Veh& v, const char* what, int k);
   /// SAU: acceleration noise.
   double noise();
   /// One step with `a_next`; `stretch` maps speed to reference arc length (parallel roads).

@@ -1,5 +1,6 @@
 // The generator: recorded traffic never overlaps and stays on the road (500 scenarios); determinism;
-// the 3:1:1 split; rare behaviours flagged; the config file equals the defaults. (That the witness
+// the 3:1:1 split; rare behaviours flagged; priority violations make the witness yield; the config
+// file equals the defaults. (That the witness
 // reaches its goal in the closed loop is uap_sim's test_witness.)
 #include "uap_core/collision.hpp"
 #include "uap_scenario/io.hpp"
@@ -8,8 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 namespace {
@@ -119,6 +122,66 @@ TEST(Generator, RareBehavioursAreFlaggedWithTheirObstacle) {
   EXPECT_GT(kinds_seen["stop_and_go"], 0);
 }
 
+TEST(Generator, PriorityViolationsMakeTheWitnessYield) {
+  // Every vehicle that may (probability 1) takes the junction late, while the witness holds it; the
+  // witness, still able to stop, yields, and never touches the violator.
+  generator::GeneratorConfig c;
+  c.priority_violation_probability = 1.0;
+  c.junction_goal_step_max = 170;
+  int with_violation = 0;
+  const int n = 24;
+  for (int i = 0; i < n; ++i) {
+    const auto kind = i % 2 == 0 ? generator::ScenarioKind::intersection : generator::ScenarioKind::tjunction;
+    const auto g = generator::generate_scenario(kind, 910000 + static_cast<std::uint64_t>(i), "ZAM_UAPTest-1_1_T-1", c);
+    ASSERT_LE(g.conflicts.size(), 1u) << "the witness yields once";
+    if (g.conflicts.empty()) continue;
+    ++with_violation;
+    const auto& event = g.conflicts.front();
+    EXPECT_EQ(event.behaviour, "priority_violation");
+    const auto it = std::find_if(g.scenario.obstacles.begin(), g.scenario.obstacles.end(),
+                                 [&](const auto& o) { return o.id == event.obstacle_id; });
+    ASSERT_NE(it, g.scenario.obstacles.end()) << "the violator is written";
+    const auto& w = g.solution.trajectory.states;
+    const auto k = static_cast<std::size_t>(event.step);
+    ASSERT_LT(k + 20, w.size());
+    // The witness was moving when the violator went and brakes for it within 2 s.
+    double slowest = w[k].v;
+    for (std::size_t j = k; j < std::min(w.size(), k + 20); ++j) slowest = std::min(slowest, w[j].v);
+    EXPECT_GT(w[k].v, 2.0) << g.scenario.benchmark_id;
+    EXPECT_LT(slowest, 0.6 * w[k].v) << g.scenario.benchmark_id << ": the witness does not yield";
+    // The violator drives off: 2 s later it is faster than when it went and 5 m further on.
+    const auto at = [&](int step) { return it->state_at(step); };
+    ASSERT_TRUE(at(event.step).has_value() && at(event.step + 20).has_value());
+    EXPECT_GT(at(event.step + 20)->velocity, at(event.step)->velocity) << g.scenario.benchmark_id;
+    EXPECT_GT((at(event.step + 20)->position - at(event.step)->position).norm(), 5.0) << g.scenario.benchmark_id;
+    for (std::size_t j = 0; j < w.size(); ++j) {
+      const auto st = at(static_cast<int>(j));
+      if (!st) continue;
+      core::State o;
+      o.x = st->position.x();
+      o.y = st->position.y();
+      o.yaw = st->orientation;
+      EXPECT_FALSE(core::boxes_overlap(core::footprint(w[j], 4.508, 1.610), core::footprint(o, it->length(), it->width())))
+          << g.scenario.benchmark_id << ": the witness touches the violator at step " << j;
+    }
+  }
+  EXPECT_GE(with_violation, n / 4) << "violations should be common with probability 1";
+}
+
+TEST(Generator, ViolationParametersAreInertWhileTheProbabilityIsZero) {
+  // The default (probability 0) draws nothing for violations: the other keys change nothing.
+  generator::GeneratorConfig c;
+  c.violation_margin_max_m = 20.0;
+  c.violation_witness_decel_mps2 = 8.0;
+  c.violation_accel_mps2 = 5.0;
+  for (const auto kind : {generator::ScenarioKind::intersection, generator::ScenarioKind::tjunction}) {
+    const auto a = generator::generate_scenario(kind, 4242, "ZAM_UAPTest-1_1_T-1");
+    const auto b = generator::generate_scenario(kind, 4242, "ZAM_UAPTest-1_1_T-1", c);
+    EXPECT_EQ(scenario::write_scenario_string(a.scenario), scenario::write_scenario_string(b.scenario));
+    EXPECT_TRUE(a.conflicts.empty());
+  }
+}
+
 TEST(Generator, SplitIsThreeToOneToOne) {
   const auto s = generator::dataset_splits(2000, 9);
   std::map<std::string, int> n;
@@ -141,6 +204,22 @@ TEST(Generator, ConfigFileEqualsTheDefaults) {
   EXPECT_DOUBLE_EQ(c.highway_length_m, d.highway_length_m);
   EXPECT_DOUBLE_EQ(c.idm_comfort_decel_mps2, d.idm_comfort_decel_mps2);
   EXPECT_DOUBLE_EQ(c.turn_left_probability, d.turn_left_probability);
+  EXPECT_DOUBLE_EQ(c.priority_violation_probability, d.priority_violation_probability);
+  EXPECT_DOUBLE_EQ(c.violation_witness_decel_mps2, d.violation_witness_decel_mps2);
+  EXPECT_DOUBLE_EQ(c.violation_margin_max_m, d.violation_margin_max_m);
+}
+
+TEST(Generator, AViolationProbabilityOutsideZeroToOneNamesTheFileAndKey) {
+  const auto file = std::filesystem::temp_directory_path() / "uap_generator_bad_probability.yaml";
+  std::ofstream(file) << "generator:\n  priority_violation_probability: 1.5\n";
+  try {
+    (void)generator::load_generator_config(file);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("priority_violation_probability"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(file);
 }
 
 TEST(Generator, BadKindIsAnError) {

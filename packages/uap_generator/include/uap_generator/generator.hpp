@@ -84,6 +84,17 @@ struct GeneratorConfig {
   double turn_left_probability = 0.3;
   double turn_right_probability = 0.3;
   double junction_request_distance_m = 45.0;  ///< a vehicle asks for the junction this far before it
+  // junction conflicts: priority not given (off by default; config/trials/generator_conflicts.yaml)
+  /// Chance that a vehicle whose connector conflicts with the witness's takes the junction though
+  /// the witness holds it; the witness then yields (stops at its stop line).
+  double priority_violation_probability = 0.0;
+  /// The violator goes when the witness, still before its stop line, could just stop there with
+  /// this deceleration, plus a margin drawn per violator in [min, max].
+  double violation_witness_decel_mps2 = 5.0;
+  double violation_margin_min_m = 1.0;
+  double violation_margin_max_m = 8.0;
+  double violation_accel_mps2 = 3.0;      ///< the violator's acceleration once it goes
+  double violation_max_distance_m = 12.0; ///< only from this close to its own stop line
   // SAU
   double accel_noise_sigma_mps2 = 0.3;
   double lateral_noise_sigma_m = 0.03;
@@ -121,6 +132,9 @@ struct GeneratedScenario {
   std::uint64_t seed = 0;
   int attempts = 1;  ///< tries until the traffic passed the checks
   std::vector<RareEvent> rare;
+  /// Interactions with the witness that are part of the ordinary traffic (trained on, not held
+  /// out): "priority_violation" (obstacle id, the step it went).
+  std::vector<RareEvent> conflicts;
 };
 
 /// One scenario; retries with derived seeds until the recorded traffic has no overlap, stays on the
