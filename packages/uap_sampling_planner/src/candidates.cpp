@@ -128,6 +128,10 @@ CandidateGenerator::CandidateGenerator(const SamplingPlannerConfig& config)
   frames_.resize(static_cast<std::size_t>(steps_ + 1));
 }
 
+// A position target timed to a window's opening is aimed at most this many horizons ahead (the
+// quintic beyond that is a poor guess of the motion over the horizon).
+constexpr double kMaxTargetTimeFactor = 2.0;
+
 void CandidateGenerator::plan_profiles(const FrenetStart& start, const GoalTarget& goal, double v_limit,
                                        double a_range) {
   const SamplingConfig& sc = config_.sampling;
@@ -163,6 +167,10 @@ void CandidateGenerator::plan_profiles(const FrenetStart& start, const GoalTarge
         }
         p.v_end = v_end;
         p.T = arrival_time(v_end);
+        if (goal.velocity && v_end > 0.0 && start_t_ + p.T < goal.t_lo_s) {
+          // The interval forbids waiting inside: reach the point with its speed as the window opens.
+          p.T = std::min(goal.t_lo_s - start_t_, kMaxTargetTimeFactor * sc.horizon_s);
+        }
       } else {
         p.kind = Longitudinal::velocity_keeping;  // no area ahead: a velocity-keeping stand-in
       }

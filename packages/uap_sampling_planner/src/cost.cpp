@@ -112,6 +112,7 @@ double desired_speed(const GoalTarget& g, double s, double v, double t, double v
   double lo = 0.0, hi = v_limit;
   if (to_exit < 0.0) return std::clamp(std::max(v, config.preferred_speed_mps), 0.0, v_limit);  // passed: nothing to aim at
   if (to_entry > 0.0) lo = to_hi > 0.1 ? to_entry / to_hi : v_limit;  // arrive before the window closes
+  const double lo_window = lo;
   if (to_lo > 0.0) {
     // Do not pass the area before the window opens: slow down, hold or stop inside.
     hi = std::min({hi, to_exit / to_lo, std::sqrt(2.0 * b * to_exit)});
@@ -127,9 +128,15 @@ double desired_speed(const GoalTarget& g, double s, double v, double t, double v
     }
   }
   const double preferred = std::max(v, config.preferred_speed_mps);
-  // Conflicting bounds (a window that closes before a slow approach reaches the area): hurry.
-  const double out = lo > hi ? lo : std::clamp(preferred, lo, hi);
-  return std::clamp(out, 0.0, v_limit);
+  if (lo > hi) {
+    // Conflicting bounds. A window that closes before a slow approach reaches the area: hurry. A
+    // velocity interval whose lower bound would carry the ego through the area before the window
+    // opens: keep the slower mean speed that is still inside at the opening (the position-target
+    // candidates speed up into the interval there) rather than pass it early.
+    const double out = to_lo > 0.0 && lo_window <= hi ? hi : lo;
+    return std::clamp(out, 0.0, v_limit);
+  }
+  return std::clamp(std::clamp(preferred, lo, hi), 0.0, v_limit);
 }
 
 double target_cost(const core::Trajectory& trajectory, double desired_speed_mps) {

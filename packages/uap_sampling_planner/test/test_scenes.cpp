@@ -227,6 +227,20 @@ TEST_P(GoalScenes, ALaneletGoalOpeningTenSecondsLaterMakesTheEgoSlowAndHold) {
   EXPECT_LE(g.reached_step, 110);
 }
 
+TEST_P(GoalScenes, AShortGoalThatForbidsStandingIsEnteredAsItsWindowOpens) {
+  // An 8 m stretch 42 m ahead, open in [12, 15] s, at 4.5-12 m/s. Reaching its end at the
+  // opening means 4.2 m/s, under the interval: the ego (4 m/s) cannot wait inside, so it must be
+  // inside, back at speed, when the window opens. (Before, the interval's lower bound won over
+  // the window near the stretch, and the ego drove through it at 4.5 m/s just before the opening:
+  // the generated junction conflicts of issue 20.)
+  Scene scene = straight_road(-1.75, 1.75);
+  scene.goal = band(scene, 62.0, 70.0, 12.0, 15.0);
+  scene.goal.states[0].velocity = core::Interval{4.5, 12.0};
+  const GoalRun g = run_to_goal(planner, scene, start_state(0.0, 4.0), 200);
+  EXPECT_GE(g.reached_step, 120) << "final x " << g.run.executed.back().x << " v " << g.run.executed.back().v;
+  EXPECT_LE(g.reached_step, 150);
+}
+
 TEST_P(GoalScenes, AGoalInTheAdjacentLaneFortyMetresAheadNeedsALaneChangeInTime) {
   Scene scene = straight_road(-1.75, 5.25);
   scene.goal = band(scene, 60.0, 70.0, 0.0, 6.0, 1.75, 5.25);  // x in [40, 50], the left lane
