@@ -215,6 +215,17 @@ SamplingPlannerConfig sampling_planner_config_from_yaml(const YAML::Node& node_i
   }
   if (!node_in.IsMap()) throw std::invalid_argument(source + ": sampling planner config must be a map");
   const YAML::Node node = node_in["sampling_planner"] ? node_in["sampling_planner"] : node_in;
+  if (node_in["sampling_planner"]) {
+    // Beside the sampling_planner: section nothing is read; a key there (a `preset:` one level too
+    // high) would be ignored silently.
+    for (const auto& kv : node_in) {
+      const std::string name = kv.first.as<std::string>();
+      if (name != "sampling_planner") {
+        throw std::invalid_argument(source + ": unknown top-level key '" + name +
+                                    "' (the settings, preset included, go under sampling_planner:)");
+      }
+    }
+  }
   if (!node.IsMap()) throw std::invalid_argument(source + ": sampling_planner must be a map");
   if (const YAML::Node preset = node["preset"]) {
     if (!preset.IsScalar()) throw std::invalid_argument(source + ": preset must be a name (paper or goal_directed)");

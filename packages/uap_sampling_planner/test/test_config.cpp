@@ -77,4 +77,18 @@ TEST(Config, PlannerFromNodeAndFile) {
   EXPECT_EQ(make_sampling_planner_from_file(UAP_PLANNER_CONFIG)->config().primary_count(), 225);
 }
 
+TEST(SamplingPlannerConfig, APresetBesideTheSectionIsRefusedNotIgnored) {
+  // `preset:` one level above `sampling_planner:` was read as nothing: the paper preset ran.
+  try {
+    (void)sampling_planner_config_from_yaml(
+        YAML::Load("preset: goal_directed\nsampling_planner:\n  selection:\n    fallback_by_risk: true\n"), "trial.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("trial.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'preset'"), std::string::npos) << e.what();
+  }
+  const auto c = sampling_planner_config_from_yaml(YAML::Load("sampling_planner:\n  preset: goal_directed\n"), "ok.yaml");
+  EXPECT_EQ(c.sampling.position_targets, sampling_planner_preset("goal_directed").sampling.position_targets);
+}
+
 }  // namespace uap::planning
