@@ -27,7 +27,7 @@ uap_add_tests(TESTS test_constant_velocity test_features test_metrics test_flops
 uap_add_tests(TESTS test_model_config LIBS uap_prediction
   DEFINITIONS UAP_PREDICTION_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 # Uses the internal LibTorch header (src/network_impl.hpp) for the loss tests.
-uap_add_tests(TESTS test_network LIBS uap_prediction ${TORCH_LIBRARIES}
+uap_add_tests(TESTS test_network test_cvae LIBS uap_prediction ${TORCH_LIBRARIES}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/src TIMEOUT 120)
 
 # The fused GRU gates (internal header src/gru_gates.hpp).

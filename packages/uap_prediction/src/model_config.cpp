@@ -15,6 +15,7 @@ const char* to_string(HeadKind h) {
     case HeadKind::deterministic: return "deterministic";
     case HeadKind::sau: return "sau";
     case HeadKind::lau: return "lau";
+    case HeadKind::cvae: return "cvae";
   }
   return "?";
 }
@@ -23,6 +24,7 @@ const char* to_string(Strategy s) {
     case Strategy::two_phase: return "two_phase";
     case Strategy::spt: return "spt";
     case Strategy::wta: return "wta";
+    case Strategy::elbo: return "elbo";
   }
   return "?";
 }
@@ -31,7 +33,10 @@ void NetworkConfig::validate() const {
   features.validate();
   auto bad = [](const std::string& w) { throw std::invalid_argument("network config: " + w); };
   if (modes < 1 || modes > 16) bad("modes must be in [1, 16]");
-  if (head != HeadKind::lau && modes != 1) bad("modes must be 1 unless head is lau");
+  if (head != HeadKind::lau && head != HeadKind::cvae && modes != 1) bad("modes must be 1 unless head is lau or cvae");
+  if (head == HeadKind::cvae && modes < 2) bad("a cvae head needs modes (the latent's values) >= 2");
+  if (output_modes < 0 || output_modes > modes) bad("output_modes must be in [0, modes]");
+  if (head != HeadKind::cvae && output_modes != 0 && output_modes != modes) bad("output_modes is for a cvae head only");
   if (embedding < 1 || encoder < 1 || dynamics < 1 || social_channels < 1 || social_out < 1 || map_channels < 1 ||
       map_features < 1 || decoder < 1) {
     bad("layer sizes must be >= 1");
@@ -138,8 +143,10 @@ ModelConfig parse_model_config(const std::string& yaml, const std::string& file)
           if (s == "deterministic") w.head = HeadKind::deterministic;
           else if (s == "sau") w.head = HeadKind::sau;
           else if (s == "lau") w.head = HeadKind::lau;
-          else c.fail(key, "'" + s + "' is not deterministic, sau or lau");
+          else if (s == "cvae") w.head = HeadKind::cvae;
+          else c.fail(key, "'" + s + "' is not deterministic, sau, lau or cvae");
         } else if (k == "modes") w.modes = get<int>(v, key, c);
+        else if (k == "output_modes") w.output_modes = get<int>(v, key, c);
         else if (k == "embedding") w.embedding = get<int>(v, key, c);
         else if (k == "encoder") w.encoder = get<int>(v, key, c);
         else if (k == "dynamics") w.dynamics = get<int>(v, key, c);
@@ -168,12 +175,15 @@ ModelConfig parse_model_config(const std::string& yaml, const std::string& file)
           if (s == "two_phase") t.strategy = Strategy::two_phase;
           else if (s == "spt") t.strategy = Strategy::spt;
           else if (s == "wta") t.strategy = Strategy::wta;
-          else c.fail(key, "'" + s + "' is not two_phase, spt or wta");
+          else if (s == "elbo") t.strategy = Strategy::elbo;
+          else c.fail(key, "'" + s + "' is not two_phase, spt, wta or elbo");
         } else if (k == "mse_epochs") t.mse_epochs = get<int>(v, key, c);
         else if (k == "nll_epochs") t.nll_epochs = get<int>(v, key, c);
         else if (k == "batch_size") t.batch_size = get<int>(v, key, c);
         else if (k == "learning_rate") t.learning_rate = get<double>(v, key, c);
         else if (k == "grad_clip_norm") t.grad_clip_norm = get<double>(v, key, c);
+        else if (k == "kl_anneal_epochs") t.kl_anneal_epochs = get<int>(v, key, c);
+        else if (k == "mutual_information_weight") t.mutual_information_weight = get<double>(v, key, c);
         else if (k == "seed") t.seed = get<std::uint64_t>(v, key, c);
         else c.fail(key, "unknown key");
       } else if (section == "ensemble") {
@@ -215,6 +225,16 @@ ModelConfig parse_model_config(const std::string& yaml, const std::string& file)
   if (m.network.head == HeadKind::deterministic && t.mse_epochs < 1) {
     c.fail("training.mse_epochs", "a deterministic head trains MSE epochs only; needs >= 1");
   }
+  if ((t.strategy == Strategy::elbo) != (m.network.head == HeadKind::cvae)) {
+    c.fail("training.strategy", "a cvae head trains with strategy elbo, and elbo is for a cvae head only");
+  }
+  if (t.strategy == Strategy::elbo && (t.mse_epochs != 0 || t.nll_epochs < 1)) {
+    c.fail("training.mse_epochs", "elbo trains nll_epochs (>= 1) epochs of the bound from the start; set mse_epochs: 0");
+  }
+  if (t.kl_anneal_epochs < 1) c.fail("training.kl_anneal_epochs", "must be >= 1");
+  if (!(t.mutual_information_weight >= 0.0) || !std::isfinite(t.mutual_information_weight)) {
+    c.fail("training.mutual_information_weight", "must be a finite number >= 0");
+  }
   if (t.batch_size < 1) c.fail("training.batch_size", "must be >= 1");
   if (!(t.learning_rate > 0.0)) c.fail("training.learning_rate", "must be > 0");
   if (!(t.grad_clip_norm > 0.0)) c.fail("training.grad_clip_norm", "must be > 0");
@@ -240,6 +260,7 @@ std::string to_yaml(const ModelConfig& m) {
   const FeatureConfig& f = w.features;
   e << YAML::Key << "network" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "head" << YAML::Value << to_string(w.head) << YAML::Key << "modes" << YAML::Value << w.modes;
+  if (w.head == HeadKind::cvae) e << YAML::Key << "output_modes" << YAML::Value << w.output_modes;
   e << YAML::Key << "embedding" << YAML::Value << w.embedding << YAML::Key << "encoder" << YAML::Value << w.encoder;
   e << YAML::Key << "dynamics" << YAML::Value << w.dynamics;
   e << YAML::Key << "social_channels" << YAML::Value << w.social_channels;
@@ -281,6 +302,10 @@ std::string to_yaml(const ModelConfig& m) {
   e << YAML::Key << "batch_size" << YAML::Value << t.batch_size;
   e << YAML::Key << "learning_rate" << YAML::Value << t.learning_rate;
   e << YAML::Key << "grad_clip_norm" << YAML::Value << t.grad_clip_norm;
+  if (t.strategy == Strategy::elbo) {
+    e << YAML::Key << "kl_anneal_epochs" << YAML::Value << t.kl_anneal_epochs;
+    e << YAML::Key << "mutual_information_weight" << YAML::Value << t.mutual_information_weight;
+  }
   e << YAML::Key << "seed" << YAML::Value << t.seed << YAML::EndMap;
   e << YAML::Key << "ensemble" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "members" << YAML::Value << m.ensemble.members;

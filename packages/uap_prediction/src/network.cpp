@@ -87,6 +87,10 @@ WaleNetImpl::WaleNetImpl(const NetworkConfig& c) : cfg(c) {
     else if (p.key() == "bias_hh_l0") dec_b_hh = p.value();
   }
   out = register_module("out", torch::nn::Linear(c.decoder, c.output_dims()));
+  if (c.head == HeadKind::cvae) {
+    fut_embed = register_module("fut_embed", torch::nn::Linear(2 * f.future_steps, c.encoder));
+    posterior_fc = register_module("posterior", torch::nn::Linear(context + c.encoder, c.modes));
+  }
   {
     // Start close to the CV extrapolation and sigma = floor + 1 m.
     torch::NoGradGuard ng;
@@ -141,6 +145,7 @@ WaleNetImpl::Encoded WaleNetImpl::encode_from(const Batch& b, const torch::Tenso
   m = lrelu(map_fc(m.flatten(1)), s);
   const torch::Tensor ctx = torch::cat({dyn_f, soc, m}, 1);  // [B, C]
   Encoded e;
+  e.ctx = ctx;
   e.log_w = K > 1 ? torch::log_softmax(weights(ctx), 1) : torch::zeros({B, 1});
   // Mode k is decoded from the features and its one-hot code, fed at every output step.
   const torch::Tensor code = torch::eye(K).unsqueeze(0).expand({B, K, K});
@@ -172,6 +177,38 @@ NetOutput WaleNetImpl::head(const Batch& b, const torch::Tensor& log_w, const to
 NetOutput WaleNetImpl::forward(const Batch& b) {
   const Encoded e = encode(b);
   return head(b, e.log_w, decode(e.decoder_input, cfg.features.future_steps));
+}
+
+torch::Tensor WaleNetImpl::posterior(const Batch& b, const torch::Tensor& ctx) {
+  // The recorded future's deviation from the constant-velocity extrapolation (agent frame, scaled
+  // like the inputs; unrecorded steps zero), flattened into one layer: every step is seen directly.
+  const FeatureConfig& f = cfg.features;
+  const std::int64_t H = f.history_steps, T = f.future_steps;
+  const torch::Tensor vel = -b.history.select(1, H - 3).narrow(1, 0, 2) / 2.0;  // per step, scaled
+  const torch::Tensor ahead = torch::arange(1, T + 1, torch::kFloat32).view({1, T, 1});
+  const torch::Tensor dev = (b.future / f.position_scale_m - vel.view({b.size, 1, 2}) * ahead) * b.mask.unsqueeze(2);
+  const torch::Tensor h = lrelu(fut_embed(dev.flatten(1)), cfg.leaky_slope);  // [B, encoder]
+  return torch::log_softmax(posterior_fc(torch::cat({ctx, h}, 1)), 1);
+}
+
+std::pair<NetOutput, torch::Tensor> WaleNetImpl::forward_cvae(const Batch& b) {
+  const Encoded e = encode(b);
+  NetOutput o = head(b, e.log_w, decode(e.decoder_input, cfg.features.future_steps));
+  return {o, posterior(b, e.ctx)};
+}
+
+ElboTerms elbo_terms(const NetOutput& o, const torch::Tensor& log_q, const Batch& b, double beta, double alpha) {
+  const torch::Tensor per = (nll_per_step(o, b.future) * b.mask.unsqueeze(1)).sum(2);  // [B, K]
+  const torch::Tensor q = torch::exp(log_q);
+  ElboTerms t;
+  t.recon = (q * per).sum(1);
+  t.kl = (q * (log_q - o.log_w)).sum(1);
+  const torch::Tensor q_mean = q.mean(0);
+  const torch::Tensor h_mean = -(q_mean * torch::log(q_mean.clamp_min(1e-12))).sum();
+  const torch::Tensor h_each = -(q * log_q).sum(1).mean();
+  t.mutual_information = h_mean - h_each;
+  t.loss = ((t.recon + beta * t.kl) / b.mask.sum(1).clamp_min(1.0)).mean() - alpha * t.mutual_information;
+  return t;
 }
 
 std::vector<RawPrediction> predict_ensemble(const std::vector<PredictionNetwork>& members,
@@ -340,8 +377,29 @@ Batch make_batch(const std::vector<AgentFeatures>& agents, const FeatureConfig& 
 RawPrediction to_raw(const NetOutput& o, const NetworkConfig& c) {
   RawPrediction r;
   r.n = static_cast<int>(o.mu.size(0));
-  r.modes = c.modes;
+  r.modes = c.predicted_modes();
   r.steps = c.features.future_steps;
+  if (r.modes < c.modes) {
+    // cvae: the likeliest latent values under the prior, their weights renormalised.
+    const torch::Tensor top = std::get<1>(o.log_w.topk(r.modes, 1));  // [B, K'], descending
+    const auto pick = [&](const torch::Tensor& x) {
+      std::vector<std::int64_t> shape = x.sizes().vec();
+      shape[1] = r.modes;
+      torch::Tensor idx = top;
+      for (std::int64_t d = 2; d < x.dim(); ++d) idx = idx.unsqueeze(-1);
+      return x.gather(1, idx.expand(shape));
+    };
+    NetOutput s;
+    s.log_w = torch::log_softmax(o.log_w.gather(1, top), 1);
+    s.mu = pick(o.mu);
+    s.sx = pick(o.sx);
+    s.sy = pick(o.sy);
+    s.rho = pick(o.rho);
+    NetworkConfig all = c;
+    all.output_modes = 0;
+    all.modes = r.modes;
+    return to_raw(s, all);
+  }
   const torch::Tensor w = torch::exp(o.log_w).contiguous();
   r.weights.assign(w.data_ptr<float>(), w.data_ptr<float>() + w.numel());
   torch::Tensor p;
@@ -417,7 +475,7 @@ std::size_t PredictionNetwork::parameter_count() const {
 RawPrediction PredictionNetwork::predict(const std::vector<AgentFeatures>& agents) const {
   if (agents.empty()) {
     RawPrediction r;
-    r.modes = impl_->config.modes;
+    r.modes = impl_->config.predicted_modes();
     r.steps = impl_->config.features.future_steps;
     return r;
   }

@@ -33,8 +33,9 @@ struct WaleNetImpl : torch::nn::Module {
   NetOutput forward(const Batch& b);
   /// forward = head(decode(encode)): the parts, for the joint decoding of an ensemble.
   struct Encoded {
-    torch::Tensor log_w;          ///< [B, K]
+    torch::Tensor log_w;          ///< [B, K] (cvae: the prior log p(z | x))
     torch::Tensor decoder_input;  ///< [B K, context + K]
+    torch::Tensor ctx;            ///< [B, context]
   };
   Encoded encode(const Batch& b);
   /// encode = encode_from(embedded histories through the encoder GRU): the parts, for the joint
@@ -43,10 +44,16 @@ struct WaleNetImpl : torch::nn::Module {
   Encoded encode_from(const Batch& b, const torch::Tensor& hn);  ///< hn: the GRU's last state [B + N, encoder]
   torch::Tensor decode(const torch::Tensor& input, std::int64_t steps);
   NetOutput head(const Batch& b, const torch::Tensor& log_w, const torch::Tensor& decoded);
+  /// cvae, training: the posterior log q(z | x, y) [B, K] from the context and the recorded
+  /// future's deviation from constant velocity (one layer over all its steps; unrecorded zero).
+  torch::Tensor posterior(const Batch& b, const torch::Tensor& ctx);
+  /// cvae, training: every latent value decoded (log_w = the prior) and the posterior.
+  std::pair<NetOutput, torch::Tensor> forward_cvae(const Batch& b);
 
   NetworkConfig cfg;
   torch::nn::Linear embed{nullptr}, dyn{nullptr}, map_fc{nullptr}, weights{nullptr}, out{nullptr};
   torch::nn::GRU encoder{nullptr}, decoder{nullptr};
+  torch::nn::Linear fut_embed{nullptr}, posterior_fc{nullptr};  // cvae only: q(z | x, y)
   torch::nn::Conv2d soc1{nullptr}, soc2{nullptr}, map1{nullptr}, map2{nullptr}, map3{nullptr};
   torch::Tensor dec_w_ih, dec_w_hh, dec_b_ih, dec_b_hh;  // the decoder GRU's parameters
   std::int64_t social_flat = 0, map_flat = 0, context = 0;
@@ -57,6 +64,16 @@ struct PredictionNetwork::Impl {
   NetworkConfig config;
   mutable WaleNet net{nullptr};  // inference on a const network still runs the module
 };
+
+/// The cvae's training loss of a batch: the negative evidence lower bound per recorded step — for
+/// sample b with n_b recorded steps, ( sum_z q(z) sum_t m_t NLL_t(z) + beta KL(q || p) ) / n_b,
+/// averaged over the batch — minus alpha times the batch's mutual information between the future
+/// and the latent under q, I = H(mean_b q_b) - mean_b H(q_b) (the InfoVAE term Trajectron++
+/// adds against posterior collapse). recon and kl are the two sums per sample [B].
+struct ElboTerms {
+  torch::Tensor recon, kl, mutual_information, loss;
+};
+ElboTerms elbo_terms(const NetOutput& o, const torch::Tensor& log_q, const Batch& b, double beta, double alpha);
 
 /// Per-step true bivariate normal NLL [B, K, T].
 torch::Tensor nll_per_step(const NetOutput& o, const torch::Tensor& future);

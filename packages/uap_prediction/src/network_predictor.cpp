@@ -17,7 +17,9 @@ namespace fs = std::filesystem;
 Ensemble::Ensemble(ModelConfig config, std::vector<PredictionNetwork> members)
     : config_(std::move(config)), members_(std::move(members)) {
   if (members_.empty()) throw std::invalid_argument("Ensemble: needs at least one member");
-  packed_ = std::make_shared<const PackedEnsemble>(members_);
+  // The packed fast path covers the network's heads; a cvae runs member by member (it decodes
+  // every latent value and keeps the likeliest, which the packed decoder does not).
+  if (config_.network.head != HeadKind::cvae) packed_ = std::make_shared<const PackedEnsemble>(members_);
 }
 
 std::shared_ptr<const Ensemble> Ensemble::load(const fs::path& dir, int max_members) {
@@ -52,7 +54,7 @@ std::shared_ptr<const Ensemble> Ensemble::load(const fs::path& dir, int max_memb
 }
 
 std::vector<RawPrediction> Ensemble::predict(const std::vector<AgentFeatures>& agents) const {
-  return packed_->predict(agents);
+  return packed_ ? packed_->predict(agents) : predict_ensemble(members_, agents);
 }
 
 std::vector<RawPrediction> Ensemble::predict_reference(const std::vector<AgentFeatures>& agents) const {
@@ -108,7 +110,7 @@ core::PredictionSet NetworkPredictor::predict(const std::vector<core::ObservedOb
   }
   if (agents.empty()) return set;
   const std::vector<RawPrediction> raw = model_->predict(agents);
-  const int M = model_->members(), K = cfg.network.modes, T = fc.future_steps;
+  const int M = model_->members(), K = cfg.network.predicted_modes(), T = fc.future_steps;
   const bool deterministic = cfg.network.head == HeadKind::deterministic;
   const core::Mat2 det_cov = core::default_deterministic_covariance();
   const double sigma_scale = cfg.calibration.sigma_scale;  // post-hoc calibration (model.yaml)

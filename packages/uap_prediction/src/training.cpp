@@ -50,7 +50,7 @@ struct Phase {
 std::vector<Phase> phases_of(const ModelConfig& c) {
   const TrainingConfig& t = c.training;
   if (c.network.head == HeadKind::deterministic) return {{false, t.mse_epochs}};
-  if (t.strategy == Strategy::spt) return {{true, t.nll_epochs}};
+  if (t.strategy == Strategy::spt || t.strategy == Strategy::elbo) return {{true, t.nll_epochs}};
   std::vector<Phase> p;
   if (t.mse_epochs > 0) p.push_back({false, t.mse_epochs});
   if (t.nll_epochs > 0) p.push_back({true, t.nll_epochs});
@@ -71,6 +71,16 @@ torch::Tensor batch_loss(const NetOutput& o, const Batch& b, bool nll, Strategy 
   return (torch::exp(o.log_w) * per).sum(1).mean();
 }
 
+// The loss of a batch for the model's head: the ELBO (weight beta on its KL term) for a cvae.
+torch::Tensor model_loss(WaleNet& net, const Batch& batch, bool nll, Strategy strategy, double beta, double alpha) {
+  if (net->cfg.head == HeadKind::cvae) {
+    const auto [o, log_q] = net->forward_cvae(batch);
+    return elbo_terms(o, log_q, batch, beta, alpha).loss;
+  }
+  return batch_loss(net->forward(batch), batch, nll, strategy);
+}
+
+// Validation: the full bound (beta = 1) without the mutual-information term.
 double mean_loss(WaleNet& net, const Dataset& d, bool nll, Strategy strategy, int batch_size) {
   torch::NoGradGuard ng;
   net->eval();
@@ -80,7 +90,7 @@ double mean_loss(WaleNet& net, const Dataset& d, bool nll, Strategy strategy, in
   for (std::size_t b = 0; b < idx.size(); b += static_cast<std::size_t>(batch_size)) {
     const std::size_t e = std::min(idx.size(), b + static_cast<std::size_t>(batch_size));
     const Batch batch = make_batch(d, idx, b, e);
-    sum += batch_loss(net->forward(batch), batch, nll, strategy).item<double>() * static_cast<double>(e - b);
+    sum += model_loss(net, batch, nll, strategy, 1.0, 0.0).item<double>() * static_cast<double>(e - b);
   }
   net->train();
   return idx.empty() ? 0.0 : sum / static_cast<double>(idx.size());
@@ -196,7 +206,10 @@ MemberResult train_member(const ModelConfig& config, int member, const Dataset& 
         const std::size_t b = bi * bs, e = std::min(order.size(), b + bs);
         const Batch batch = make_batch(train, order, b, e);
         opt->zero_grad();
-        const torch::Tensor loss = batch_loss(net->forward(batch), batch, ph.nll, tc.strategy);
+        // elbo: the KL weight rises linearly from 0 to 1 over the first kl_anneal_epochs epochs, by batch.
+        const double beta = std::min(1.0, (static_cast<double>(epoch) + static_cast<double>(bi) / static_cast<double>(batches)) /
+                                              static_cast<double>(tc.kl_anneal_epochs));
+        const torch::Tensor loss = model_loss(net, batch, ph.nll, tc.strategy, beta, tc.mutual_information_weight);
         const double lv = loss.item<double>();
         if (!std::isfinite(lv)) {
           throw std::runtime_error(dir.string() + ": the training loss became non-finite in epoch " + std::to_string(epoch + 1) +

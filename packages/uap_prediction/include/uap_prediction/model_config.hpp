@@ -12,13 +12,17 @@
 namespace uap::prediction {
 
 /// deterministic: means only (the paper's non-UAP); sau: one Gaussian per step (K = 1);
-/// lau: K Gaussian modes with weights (SAU&LAU).
-enum class HeadKind { deterministic, sau, lau };
+/// lau: K Gaussian modes with weights (SAU&LAU); cvae: the Trajectron++-style baseline, a
+/// conditional VAE whose discrete latent z takes `modes` values (prior p(z | x) from the context,
+/// posterior q(z | x, y) from the future in training only), each decoded to a Gaussian per step;
+/// at inference the `output_modes` likeliest values with their prior weights, renormalised.
+enum class HeadKind { deterministic, sau, lau, cvae };
 [[nodiscard]] const char* to_string(HeadKind h);
 
 struct NetworkConfig {
   HeadKind head = HeadKind::sau;
-  int modes = 1;              ///< K (1 unless head = lau)
+  int modes = 1;              ///< K (1 unless head = lau); for cvae the latent's values N_z
+  int output_modes = 0;       ///< cvae: modes predicted (the likeliest latent values); 0 = all
   int embedding = 16;         ///< Linear(3 -> embedding) per history point
   int encoder = 32;           ///< shared history GRU hidden size
   int dynamics = 16;          ///< Linear(encoder -> dynamics) of the target
@@ -32,9 +36,15 @@ struct NetworkConfig {
   FeatureConfig features;
   void validate() const;
   [[nodiscard]] int output_dims() const { return head == HeadKind::deterministic ? 2 : 5; }
+  /// Modes of a prediction: `modes`, or for cvae `output_modes` (0: all).
+  [[nodiscard]] int predicted_modes() const {
+    return head == HeadKind::cvae && output_modes > 0 ? output_modes : modes;
+  }
 };
 
-enum class Strategy { two_phase, spt, wta };
+/// two_phase / spt / wta: the network's (docs/methods.md); elbo: the cvae head's evidence lower
+/// bound, summed exactly over the latent's values, its KL term annealed.
+enum class Strategy { two_phase, spt, wta, elbo };
 [[nodiscard]] const char* to_string(Strategy s);
 
 struct TrainingConfig {
@@ -44,6 +54,12 @@ struct TrainingConfig {
   int batch_size = 128;
   double learning_rate = 2e-3;
   double grad_clip_norm = 10.0;
+  /// elbo: the KL term's weight rises linearly from 1 / n to 1 over the first n epochs (1: no
+  /// annealing); validation always uses the full bound.
+  int kl_anneal_epochs = 2;
+  /// elbo: weight alpha of the mutual information between future and latent (InfoVAE), which keeps
+  /// the posterior from collapsing onto one latent value.
+  double mutual_information_weight = 1.0;
   std::uint64_t seed = 1;
 };
 
