@@ -96,6 +96,26 @@ methods:
     description: >-
       LAU (maxR), "the CVaR-based risk model from MARC": the SAU&LAU network's K modes and weights
       with the SAU spread replaced by the fixed covariance diag(0.1, 0.1) m^2, the worst mode.
+  trajectron_wr:
+    planner: sampling
+    predictor: network
+    model: packages/uap_prediction/models/trajectron
+    risk: wR
+    description: >-
+      Trajectron++ (wR): the CVAE baseline (discrete latent of 8 values, the 4 likeliest under the
+      prior as modes; docs/methods.md), weighted risk (eq. 8).
+  trajectron_mlr:
+    planner: sampling
+    predictor: network
+    model: packages/uap_prediction/models/trajectron
+    risk: mlR
+    description: Trajectron++ (mlR) — the CVAE baseline, the most likely mode (eq. 9).
+  trajectron_maxr:
+    planner: sampling
+    predictor: network
+    model: packages/uap_prediction/models/trajectron
+    risk: maxR
+    description: Trajectron++ (maxR) — the CVAE baseline, the worst mode (eq. 10).
   sau_lau_wr:
     planner: sampling
     predictor: network

@@ -1,8 +1,9 @@
 # The paper's planning experiments (Tables 2-7) as one plan: `uap experiments scenarios/experiments/paper.yaml --out DIR [--jobs N] [--shard i/n] [--quick]`.
 # Format: docs/cli.md ("uap experiments"); methods: methods.yaml and docs/methods.md. The
-# paper's figures (SR, CR, AS) stand beside ours for the generated suite. Not here: the paper's
-# Trajectron++ rows of Tables 1 and 2 (no Trajectron++ model in this product). Table 1 is
-# `uap eval-prediction`'s metrics of the shipped models; the case figures are `uap compare` runs.
+# paper's figures (SR, CR, AS) stand beside ours for the generated suite. The Trajectron++ rows
+# of Tables 1 and 2 use the CVAE baseline (`trajectron` model, docs/methods.md: how it differs).
+# Table 1 is `uap eval-prediction`'s metrics of the shipped models; the case figures are
+# `uap compare` runs.
 experiments:
   # the paper's lattice (15 x 15 + 16, Algorithm 2) for every cell, not the product's default
   # goal_directed one (README "Lattice presets"), so that the tables show the paper's planner
@@ -24,6 +25,9 @@ experiments:
       rows:
         - {label: "CV", method: cv, paper: {sr: 0.732, cr: 0.26, as: 5.498}}
         - {label: "non-UAP", method: non_uap, paper: {sr: 0.786, cr: 0.206, as: 5.554}}
+        - {label: "Trajectron++ (wR)", method: trajectron_wr, paper: {sr: 0.74, cr: 0.253, as: 5.556}}
+        - {label: "Trajectron++ (mlR)", method: trajectron_mlr, paper: {sr: 0.734, cr: 0.258, as: 5.697}}
+        - {label: "Trajectron++ (maxR)", method: trajectron_maxr, paper: {sr: 0.797, cr: 0.195, as: 5.6}}
         - {label: "SAU (SPT)", method: sau_spt, paper: {sr: 0.76, cr: 0.232, as: 5.464}}
         - {label: "SAU&LAU (SPT)(maxR)", method: sau_lau_spt_maxr, paper: {sr: 0.56, cr: 0.435, as: 5.257}}
         - {label: "SAU&LAU (WTA)(wR)", method: sau_lau_wta_wr, paper: {sr: 0.841, cr: 0.148, as: 5.688}}
@@ -114,12 +118,14 @@ experiments:
              ../../packages/uap_prediction/models/sau_spt, ../../packages/uap_prediction/models/sau_lau,
              ../../packages/uap_prediction/models/sau_lau_spt, ../../packages/uap_prediction/models/sau_lau_wta,
              ../../packages/uap_prediction/models/sau_eu, ../../packages/uap_prediction/models/sau_eu_noboot,
-             ../../packages/uap_prediction/models/sau_lau_eu, ../../packages/uap_prediction/models/sau_lau_eu_noboot]
+             ../../packages/uap_prediction/models/sau_lau_eu, ../../packages/uap_prediction/models/sau_lau_eu_noboot,
+             ../../packages/uap_prediction/models/trajectron]
     suites:
       - {suite: generated, stride: 20}
       - {suite: real, stride: 10, max_samples_per_scenario: 200}
     paper:
       CV: {ade: 1.638, fde: 3.962}
+      trajectron: {wade: 1.303, wfde: 3.624, wnll: -1.091, min_ade: 0.689, min_fde: 1.847, min_nll: -3.847}
       sau: {ade: 0.805, fde: 2.129, nll: -0.621}
       sau_lau: {wade: 0.834, wfde: 2.146, wnll: -0.364, min_ade: 0.745, min_fde: 1.715, min_nll: -0.439}
       sau_eu_noboot: {ade: 0.705, fde: 1.944, wade: 0.806, wfde: 2.154, wnll: -0.611, min_ade: 0.469, min_fde: 1.168, min_nll: -1.374}

@@ -208,7 +208,7 @@ void write_prediction_table(const PredictionTableSpec& t, const ExperimentOption
               return std::make_unique<pr::NetworkPredictor>(model, pr::MapSegments::from_scenario(sc));
             },
             cfg);
-        rows.push_back(metrics_json(model->config().name, model->members(), model->config().network.modes, m));
+        rows.push_back(metrics_json(model->config().name, model->members(), model->config().network.predicted_modes(), m));
         log << "experiments: Table 1 · " << q.suite << " · " << model->config().name << " done\n";
       }
       fs::create_directories(cache_dir);

@@ -33,6 +33,17 @@ TEST_P(EveryMethod, RunsOneScenarioEndToEnd) {
   EXPECT_EQ(r.method, GetParam());
 }
 
+TEST(TrajectronMethods, EachSucceedsOnADefaultScenario) {
+  // The CVAE baseline's three rows (Table 2 rows 4-6) plan with its 4-mode PredictionSet under
+  // wR / mlR / maxR and reach the goal of a default highway (issue 24).
+  const auto reg = sim::MethodRegistry::load(methods_file());
+  const fs::path file = fs::path(UAP_REPO_ROOT) / "scenarios/default/ZAM_UAPHighway-15_1_T-1.xml";
+  for (const char* m : {"trajectron_wr", "trajectron_mlr", "trajectron_maxr"}) {
+    const experiments::ScenarioResult r = experiments::evaluate_one(file, reg.spec(m), "", sim::perception_preset("ideal"));
+    EXPECT_EQ(r.outcome, "success") << m << ": " << r.error << " " << r.failure_cause;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(MethodsYaml, EveryMethod, ::testing::ValuesIn(method_names()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 

@@ -109,6 +109,25 @@ TEST(EnsembleFastPath, EqualsTheReferenceOnRecordedInputs_OtherHeads) {
   }
 }
 
+TEST(Cvae, TheShippedModelGivesFourModesPerObstacleThatValidate) {
+  // The Trajectron++-style baseline (head cvae, 8 latent values): its PredictionSet is the
+  // network's format, 4 modes per obstacle with weights summing to 1, each passing validate().
+  const auto model = shipped("trajectron");
+  ASSERT_EQ(model->config().network.head, HeadKind::cvae);
+  const scenario::Scenario s = test::straight_road(20, 60);
+  const auto observed = observe_recorded(s, 40, model->config().network.features.history_steps);
+  NetworkPredictor predictor(model, MapSegments::from_scenario(s), "trajectron");
+  const core::PredictionSet set = predictor.predict(observed, 4.0, 30, 0.1);
+  ASSERT_EQ(set.obstacles.size(), observed.size());
+  for (const auto& p : set.obstacles) {
+    EXPECT_NO_THROW(p.validate()) << "obstacle " << p.obstacle_id();
+    ASSERT_EQ(p.modes(), 4);
+    double w = 0.0;
+    for (int k = 0; k < 4; ++k) w += p.weight(0, k);
+    EXPECT_NEAR(w, 1.0, 1e-6);
+  }
+}
+
 TEST(EnsembleFastPath, EmptyInputGivesEmptyPredictions) {
   const auto model = shipped("sau_lau_eu", 2);
   const auto r = model->predict({});

@@ -407,7 +407,7 @@ int run_eval_prediction(const EvalArgs& a) {
       r.name = e->config().name;
       r.dir = dir;
       r.members = e->members();
-      r.modes = e->config().network.modes;
+      r.modes = e->config().network.predicted_modes();
       if (horizon > e->config().network.features.future_steps) {
         throw std::invalid_argument("--horizon " + std::to_string(horizon) + " exceeds model " + r.name + "'s horizon of " +
                                     std::to_string(e->config().network.features.future_steps) + " steps");
