@@ -50,7 +50,7 @@ target_compile_definitions(uap_dds PRIVATE
 
 # The three processes of the closed loop.
 foreach(node uap_sim_node uap_prediction_node uap_planner_node)
-  add_executable(${node} src/${node}_main.cpp)
+  add_executable(${node} src/${node}_main.cpp src/asan_fastdds.cpp)
   target_compile_options(${node} PRIVATE ${UAP_WARNINGS})
   target_link_libraries(${node} PRIVATE uap_dds CLI11::CLI11)
 endforeach()
@@ -70,8 +70,12 @@ uap_add_tests(TESTS test_convert test_session test_closed_loop LIBS uap_dds TIME
 if(BUILD_TESTING)
   foreach(t test_convert test_session test_closed_loop)
     add_dependencies(${t} uap_sim_node uap_prediction_node uap_planner_node)
+    target_sources(${t} PRIVATE src/asan_fastdds.cpp)  # Fast DDS 2.9's own ASan report (the file says which)
   endforeach()
 endif()
 
 uap_add_benchmark(bench_dds LIBS uap_dds INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}
   TIMEOUT 120 ENVIRONMENT UAP_DDS_DOMAIN=117 UAP_DDS_BENCH_CYCLES=20)
+if(TARGET bench_dds)
+  target_sources(bench_dds PRIVATE src/asan_fastdds.cpp)
+endif()
