@@ -60,12 +60,15 @@ Leader JunctionTraffic::junction_leader(int self) const {
   return L;
 }
 
-bool JunctionTraffic::can_acquire(int connector) const {
+bool JunctionTraffic::can_acquire(int connector, int ignoring) const {
   const auto it = road_.junction.conflicts.find(connector);
   if (it == road_.junction.conflicts.end()) return true;
   for (const int other : it->second) {
     const auto h = holders_.find(other);
-    if (h != holders_.end() && !h->second.empty()) return false;
+    if (h == holders_.end()) continue;
+    for (const int holder : h->second) {
+      if (holder != ignoring) return false;
+    }
   }
   return true;
 }
@@ -89,18 +92,9 @@ bool JunctionTraffic::try_violate(int self, double dist, int k) {
   if (dw < 0.0) return false;  // the witness is in the junction already
   const double stop_dist = w.v * w.v / (2.0 * c_.violation_witness_decel_mps2);
   if (dw > stop_dist + v.violation_margin || dw < stop_dist + 0.5) return false;
-  // Nobody else may hold a conflicting connector: the violator ignores the witness only.
+  // Nobody else may hold a conflicting connector: the violator ignores the witness (vehicle 0) only.
   const int mine = road_.junction.routes[static_cast<std::size_t>(v.route)].connector;
-  const auto it = road_.junction.conflicts.find(mine);
-  if (it != road_.junction.conflicts.end()) {
-    for (const int other : it->second) {
-      const auto h = holders_.find(other);
-      if (h == holders_.end()) continue;
-      for (const int holder : h->second) {
-        if (holder != 0) return false;
-      }
-    }
-  }
+  if (!can_acquire(mine, 0)) return false;
   w.holds = false;
   w.violated = true;
   holders_[rw.connector].erase(0);
@@ -109,7 +103,9 @@ bool JunctionTraffic::try_violate(int self, double dist, int k) {
   v.idm.a = std::max(v.idm.a, c_.violation_accel_mps2);
   holders_[mine].insert(self);
   st_.flag_conflict(v, "priority_violation", k);
-  if (std::getenv("UAP_GEN_DEBUG") != nullptr) std::fprintf(stderr, "k %d violation by %d (dist %.1f, v %.1f): witness dw %.1f v %.1f\n", k, self, dist, v.v, dw, w.v);
+  if (std::getenv("UAP_GEN_DEBUG") != nullptr) {
+    std::fprintf(stderr, "k %d violation by %d (dist %.1f, v %.1f): witness dw %.1f v %.1f\n", k, self, dist, v.v, dw, w.v);
+  }
   return true;
 }
 
@@ -137,9 +133,9 @@ void JunctionTraffic::step(int k) {
       const Route& ro = road_.junction.routes[static_cast<std::size_t>(o.route)];
       if (!(o.holds || o.s - 0.5 * o.len > ro.stop_s)) continue;
     }
+    if (try_violate(i, dist, k)) continue;
     // Fairness: a vehicle waiting at its stop line reserves its connector, so a stream on a
     // conflicting connector cannot starve it (followers that can still stop comfortably wait).
-    if (try_violate(i, dist, k)) continue;
     const bool can_stop = dist > v.v * v.v / (2.0 * c_.idm_comfort_decel_mps2) + 1.0;
     const bool blocked_by_waiting = can_stop && conflicts_with_any(r.connector, waiting);
     if (!blocked_by_waiting && can_acquire(r.connector)) {

@@ -42,7 +42,8 @@ class JunctionTraffic {
   std::map<int, std::set<int>> holders_;  // connector -> vehicle indices
 
   [[nodiscard]] Leader junction_leader(int self) const;
-  [[nodiscard]] bool can_acquire(int connector) const;
+  /// No vehicle but `ignoring` (-1: none) holds a connector conflicting with `connector`.
+  [[nodiscard]] bool can_acquire(int connector, int ignoring = -1) const;
   [[nodiscard]] bool conflicts_with_any(int connector, const std::vector<int>& others) const;
   /// A violator first in its lane near its stop line takes its connector when the witness, before
   /// its own stop line on a conflicting connector, could just stop; the witness loses its hold.

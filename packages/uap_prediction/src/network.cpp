@@ -153,6 +153,14 @@ WaleNetImpl::Encoded WaleNetImpl::encode_from(const Batch& b, const torch::Tenso
   return e;
 }
 
+torch::Tensor WaleNetImpl::cv_extrapolation(const Batch& b) const {
+  const FeatureConfig& f = cfg.features;
+  const std::int64_t H = f.history_steps, T = f.future_steps;
+  const torch::Tensor vel = -b.history.select(1, H - 3).narrow(1, 0, 2) / 2.0;  // [B, 2] per step, scaled
+  const torch::Tensor ahead = torch::arange(1, T + 1, torch::kFloat32).view({1, T, 1});
+  return vel.view({b.size, 1, 2}) * ahead;
+}
+
 NetOutput WaleNetImpl::head(const Batch& b, const torch::Tensor& log_w, const torch::Tensor& decoded) {
   const FeatureConfig& f = cfg.features;
   const std::int64_t B = b.size, T = f.future_steps, K = cfg.modes;
@@ -162,10 +170,7 @@ NetOutput WaleNetImpl::head(const Batch& b, const torch::Tensor& log_w, const to
   // Means are a learned correction to the constant-velocity extrapolation of the last two steps
   // of history (the target is at the origin now): the network starts from CV and learns where
   // traffic deviates from it (braking, turning, lane changes).
-  const std::int64_t H = f.history_steps;
-  const torch::Tensor vel = -b.history.select(1, H - 3).narrow(1, 0, 2) / 2.0;  // [B, 2] per step, scaled
-  const torch::Tensor ahead = torch::arange(1, T + 1, torch::kFloat32).view({1, 1, T, 1});
-  o.mu = (vel.view({B, 1, 1, 2}) * ahead + y.narrow(3, 0, 2)) * f.position_scale_m;
+  o.mu = (cv_extrapolation(b).unsqueeze(1) + y.narrow(3, 0, 2)) * f.position_scale_m;
   if (cfg.output_dims() == 5) {
     o.sx = cfg.sigma_floor_m + torch::exp(y.select(3, 2));
     o.sy = cfg.sigma_floor_m + torch::exp(y.select(3, 3));
@@ -182,11 +187,7 @@ NetOutput WaleNetImpl::forward(const Batch& b) {
 torch::Tensor WaleNetImpl::posterior(const Batch& b, const torch::Tensor& ctx) {
   // The recorded future's deviation from the constant-velocity extrapolation (agent frame, scaled
   // like the inputs; unrecorded steps zero), flattened into one layer: every step is seen directly.
-  const FeatureConfig& f = cfg.features;
-  const std::int64_t H = f.history_steps, T = f.future_steps;
-  const torch::Tensor vel = -b.history.select(1, H - 3).narrow(1, 0, 2) / 2.0;  // per step, scaled
-  const torch::Tensor ahead = torch::arange(1, T + 1, torch::kFloat32).view({1, T, 1});
-  const torch::Tensor dev = (b.future / f.position_scale_m - vel.view({b.size, 1, 2}) * ahead) * b.mask.unsqueeze(2);
+  const torch::Tensor dev = (b.future / cfg.features.position_scale_m - cv_extrapolation(b)) * b.mask.unsqueeze(2);
   const torch::Tensor h = lrelu(fut_embed(dev.flatten(1)), cfg.leaky_slope);  // [B, encoder]
   return torch::log_softmax(posterior_fc(torch::cat({ctx, h}, 1)), 1);
 }
@@ -379,6 +380,8 @@ RawPrediction to_raw(const NetOutput& o, const NetworkConfig& c) {
   r.n = static_cast<int>(o.mu.size(0));
   r.modes = c.predicted_modes();
   r.steps = c.features.future_steps;
+  NetOutput kept;
+  const NetOutput* src = &o;
   if (r.modes < c.modes) {
     // cvae: the likeliest latent values under the prior, their weights renormalised.
     const torch::Tensor top = std::get<1>(o.log_w.topk(r.modes, 1));  // [B, K'], descending
@@ -389,25 +392,22 @@ RawPrediction to_raw(const NetOutput& o, const NetworkConfig& c) {
       for (std::int64_t d = 2; d < x.dim(); ++d) idx = idx.unsqueeze(-1);
       return x.gather(1, idx.expand(shape));
     };
-    NetOutput s;
-    s.log_w = torch::log_softmax(o.log_w.gather(1, top), 1);
-    s.mu = pick(o.mu);
-    s.sx = pick(o.sx);
-    s.sy = pick(o.sy);
-    s.rho = pick(o.rho);
-    NetworkConfig all = c;
-    all.output_modes = 0;
-    all.modes = r.modes;
-    return to_raw(s, all);
+    kept.log_w = torch::log_softmax(o.log_w.gather(1, top), 1);
+    kept.mu = pick(o.mu);
+    kept.sx = pick(o.sx);
+    kept.sy = pick(o.sy);
+    kept.rho = pick(o.rho);
+    src = &kept;
   }
-  const torch::Tensor w = torch::exp(o.log_w).contiguous();
+  const NetOutput& sel = *src;
+  const torch::Tensor w = torch::exp(sel.log_w).contiguous();
   r.weights.assign(w.data_ptr<float>(), w.data_ptr<float>() + w.numel());
   torch::Tensor p;
-  if (o.sx.defined()) {
-    p = torch::stack({o.mu.select(3, 0), o.mu.select(3, 1), o.sx, o.sy, o.rho}, 3).contiguous();
+  if (sel.sx.defined()) {
+    p = torch::stack({sel.mu.select(3, 0), sel.mu.select(3, 1), sel.sx, sel.sy, sel.rho}, 3).contiguous();
   } else {
-    const auto z = torch::zeros_like(o.mu.select(3, 0));
-    p = torch::stack({o.mu.select(3, 0), o.mu.select(3, 1), z, z, z}, 3).contiguous();
+    const auto z = torch::zeros_like(sel.mu.select(3, 0));
+    p = torch::stack({sel.mu.select(3, 0), sel.mu.select(3, 1), z, z, z}, 3).contiguous();
   }
   r.params.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
   return r;

@@ -44,6 +44,9 @@ struct WaleNetImpl : torch::nn::Module {
   Encoded encode_from(const Batch& b, const torch::Tensor& hn);  ///< hn: the GRU's last state [B + N, encoder]
   torch::Tensor decode(const torch::Tensor& input, std::int64_t steps);
   NetOutput head(const Batch& b, const torch::Tensor& log_w, const torch::Tensor& decoded);
+  /// The constant-velocity extrapolation of the last two history steps, per future step [B, T, 2]
+  /// (scaled like the inputs): the means' base, and the cvae posterior's reference.
+  torch::Tensor cv_extrapolation(const Batch& b) const;
   /// cvae, training: the posterior log q(z | x, y) [B, K] from the context and the recorded
   /// future's deviation from constant velocity (one layer over all its steps; unrecorded zero).
   torch::Tensor posterior(const Batch& b, const torch::Tensor& ctx);
