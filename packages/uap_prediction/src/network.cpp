@@ -185,9 +185,14 @@ NetOutput WaleNetImpl::forward(const Batch& b) {
 }
 
 torch::Tensor WaleNetImpl::posterior(const Batch& b, const torch::Tensor& ctx) {
-  // The recorded future's deviation from the constant-velocity extrapolation (agent frame, scaled
-  // like the inputs; unrecorded steps zero), flattened into one layer: every step is seen directly.
-  const torch::Tensor dev = (b.future / cfg.features.position_scale_m - cv_extrapolation(b)) * b.mask.unsqueeze(2);
+  // The recorded future's deviation from the constant-velocity extrapolation (agent frame, in
+  // metres; unrecorded steps zero), flattened into one layer: every step is seen directly. Metres,
+  // not the inputs' scale: deviations are an order of magnitude smaller than positions, and scaled
+  // like them they barely moved q at the start, so on a two-way fork half the seeds collapsed the
+  // latent before it separated the branches (test_cvae's fork: 5 of 10 seeds at 20 epochs; in
+  // metres, none).
+  const torch::Tensor dev =
+      (b.future - cv_extrapolation(b) * cfg.features.position_scale_m) * b.mask.unsqueeze(2);
   const torch::Tensor h = lrelu(fut_embed(dev.flatten(1)), cfg.leaky_slope);  // [B, encoder]
   return torch::log_softmax(posterior_fc(torch::cat({ctx, h}, 1)), 1);
 }

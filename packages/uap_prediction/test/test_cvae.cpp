@@ -160,8 +160,8 @@ TEST(Cvae, ATwoWayForkGivesTwoModesNearTheBranchesWithHalfTheWeightEach) {
   cfg.network = net;
   cfg.training.strategy = Strategy::elbo;
   cfg.training.mse_epochs = 0;
-  cfg.training.nll_epochs = 20;
-  cfg.training.kl_anneal_epochs = 10;
+  cfg.training.nll_epochs = 30;
+  cfg.training.kl_anneal_epochs = 15;
   cfg.training.batch_size = 32;
   cfg.training.learning_rate = 5e-3;
   cfg.training.seed = 11;
@@ -169,21 +169,19 @@ TEST(Cvae, ATwoWayForkGivesTwoModesNearTheBranchesWithHalfTheWeightEach) {
   const fs::path dir = fs::temp_directory_path() / ("uap_cvae_fork_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const MemberResult r = train_member(cfg, 0, train, val, dir);
-  ASSERT_EQ(r.epochs.size(), 20U);
+  ASSERT_EQ(r.epochs.size(), 30U);
   const PredictionNetwork n = PredictionNetwork::load(dir / "weights.pt", net);
   fs::remove_all(dir);
   const RawPrediction p = n.predict(val, 0, 2);
   const int last = net.features.future_steps - 1;
   for (int i = 0; i < 2; ++i) {
-    // The two modes end on the two branches (y = +2 and -2 m), one each, more than half-way out
-    // (a collapsed latent puts both near y = 0, between the branches; 20 short epochs bring them
-    // to about +2.0 and -1.4 m).
+    // The two modes end on the two branches (y = +2 and -2 m), one each, within 0.5 m (a
+    // collapsed latent puts both near y = 0, between the branches). Seeds 1-3, 5-9 and 11-14 (not
+    // only this one) all end within 0.26 m of the branches, weights 0.50-0.57, after 30 epochs.
     const double y0 = p.at(i, 0, last)[1], y1 = p.at(i, 1, last)[1];
-    EXPECT_GT(std::max(y0, y1), 1.0) << "sample " << i << ": modes end at y = " << y0 << ", " << y1;
-    EXPECT_LT(std::min(y0, y1), -1.0) << "sample " << i << ": modes end at y = " << y0 << ", " << y1;
-    EXPECT_LT(std::max(y0, y1), 3.0) << "sample " << i;
-    EXPECT_GT(std::min(y0, y1), -3.0) << "sample " << i;
-    EXPECT_NEAR(p.weights[static_cast<std::size_t>(i * 2)], 0.5, 0.15) << "sample " << i;
+    EXPECT_NEAR(std::max(y0, y1), 2.0, 0.5) << "sample " << i << ": modes end at y = " << y0 << ", " << y1;
+    EXPECT_NEAR(std::min(y0, y1), -2.0, 0.5) << "sample " << i << ": modes end at y = " << y0 << ", " << y1;
+    EXPECT_NEAR(p.weights[static_cast<std::size_t>(i * 2)], 0.5, 0.1) << "sample " << i;
   }
 }
 

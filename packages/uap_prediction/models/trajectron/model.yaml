@@ -59,8 +59,8 @@ produced_by:
   generator_seed: 1
   generator_command: uap generate --out out/uap_prediction_data --preset paper --seed 1 --jobs 2
 calibration:
-  sigma_scale: 0.77000000000000002
+  sigma_scale: 0.84999999999999998
   fitted_on: out/uap_prediction_data:validation
-  validation_inside_1sigma: 0.41588729444801409
-  validation_inside_2sigma: 0.82834059160895745
+  validation_inside_1sigma: 0.41398348444825206
+  validation_inside_2sigma: 0.83125104114609361
   command: uap calibrate --model packages/uap_prediction/models/trajectron --scenarios out/uap_prediction_data:validation --quiet
