@@ -53,7 +53,7 @@ void Dataset::add(const AgentFeatures& f, const std::vector<float>& future_xy, c
 Dataset Dataset::subset(const std::vector<std::size_t>& index) const {
   Dataset d;
   d.features = features;
-  const auto h3 = static_cast<std::size_t>(features.history_steps) * 3;
+  const auto h3 = static_cast<std::size_t>(features.history_steps) * static_cast<std::size_t>(features.history_channels());
   const auto t = static_cast<std::size_t>(features.future_steps);
   const auto p2 = static_cast<std::size_t>(features.map_px) * static_cast<std::size_t>(features.map_px);
   for (const std::size_t i : index) {
@@ -312,7 +312,7 @@ Dataset load_dataset(const fs::path& file, const FeatureConfig& expected) {
   d.obstacle_id = r.vec<std::int32_t>();
   d.step = r.vec<std::int32_t>();
   const std::size_t n = d.step.size();
-  const auto h3 = static_cast<std::size_t>(expected.history_steps) * 3;
+  const auto h3 = static_cast<std::size_t>(expected.history_steps) * static_cast<std::size_t>(expected.history_channels());
   const auto t = static_cast<std::size_t>(expected.future_steps);
   const auto p2 = static_cast<std::size_t>(expected.map_px) * static_cast<std::size_t>(expected.map_px);
   if (d.history.size() != n * h3 || d.future.size() != n * t * 2 || d.future_mask.size() != n * t ||

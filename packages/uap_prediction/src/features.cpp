@@ -28,6 +28,7 @@ std::string FeatureConfig::fingerprint() const {
   os.precision(17);
   os << "h" << history_steps << " f" << future_steps << " g" << grid_lon << 'x' << grid_lat << '@' << grid_cell_m
      << " m" << map_px << '@' << map_res_m << '+' << map_ahead_m << " s" << position_scale_m;
+  if (kinematics) os << " kinematics";  // absent by default: earlier caches and models keep their key
   return os.str();
 }
 
@@ -101,7 +102,8 @@ const core::ObservedSample* latest_observed(const core::ObservedObstacle& o) {
   return nullptr;
 }
 
-// Writes the history of `o` over steps [now - H + 1, now] into out (H x 3) in `frame`.
+// Writes the history of `o` over steps [now - H + 1, now] into out (H x history_channels()) in
+// `frame`.
 void encode_history(const core::ObservedObstacle& o, int now_step, const AgentFrame& frame,
                     const FeatureConfig& cfg, float* out) {
   const int h = cfg.history_steps;
@@ -114,15 +116,32 @@ void encode_history(const core::ObservedObstacle& o, int now_step, const AgentFr
   // Imputation: before the first observed point repeat it; inside gaps hold the last one.
   const core::ObservedSample* fill = nullptr;
   for (int i = 0; i < h && fill == nullptr; ++i) fill = by_step[static_cast<std::size_t>(i)];
+  const int ch = cfg.history_channels();
+  std::vector<core::Vec2> p(static_cast<std::size_t>(h), core::Vec2::Zero());
   for (int i = 0; i < h; ++i) {
     const core::ObservedSample* s = by_step[static_cast<std::size_t>(i)];
-    const bool valid = s != nullptr;
-    if (valid) fill = s;
-    core::Vec2 p = core::Vec2::Zero();
-    if (fill != nullptr) p = frame.to_local(core::Vec2(fill->state.x, fill->state.y)) * inv;
-    out[3 * i + 0] = static_cast<float>(p.x());
-    out[3 * i + 1] = static_cast<float>(p.y());
-    out[3 * i + 2] = valid ? 1.0F : 0.0F;
+    if (s != nullptr) fill = s;
+    if (fill != nullptr) p[static_cast<std::size_t>(i)] = frame.to_local(core::Vec2(fill->state.x, fill->state.y)) * inv;
+    float* row = out + static_cast<std::ptrdiff_t>(ch) * i;
+    row[0] = static_cast<float>(p[static_cast<std::size_t>(i)].x());
+    row[1] = static_cast<float>(p[static_cast<std::size_t>(i)].y());
+    row[ch - 1] = s != nullptr ? 1.0F : 0.0F;
+  }
+  if (!cfg.kinematics) return;
+  // Backward differences over observed points only: v_i needs i-1 and i, a_i needs i-2 .. i.
+  const auto seen = [&by_step](int i) { return i >= 0 && by_step[static_cast<std::size_t>(i)] != nullptr; };
+  const auto vel = [&p](int i) -> core::Vec2 {
+    return (p[static_cast<std::size_t>(i)] - p[static_cast<std::size_t>(i - 1)]) / kFeatureStepS;
+  };
+  for (int i = 0; i < h; ++i) {
+    float* row = out + static_cast<std::ptrdiff_t>(ch) * i;
+    const bool has_v = seen(i) && seen(i - 1), has_a = has_v && seen(i - 2);
+    const core::Vec2 v = has_v ? vel(i) : core::Vec2::Zero();
+    const core::Vec2 a = has_a ? core::Vec2((v - vel(i - 1)) / kFeatureStepS) : core::Vec2(core::Vec2::Zero());
+    row[2] = static_cast<float>(v.x());
+    row[3] = static_cast<float>(v.y());
+    row[4] = static_cast<float>(a.x());
+    row[5] = static_cast<float>(a.y());
   }
 }
 
@@ -148,7 +167,8 @@ AgentFeatures encode_agent(const std::vector<core::ObservedObstacle>& observed, 
   f.frame.origin = core::Vec2(now->state.x, now->state.y);
   f.frame.yaw = now->state.yaw;
   const int h = cfg.history_steps;
-  f.history.resize(static_cast<std::size_t>(h) * 3);
+  const auto row = static_cast<std::size_t>(h) * static_cast<std::size_t>(cfg.history_channels());
+  f.history.resize(row);
   encode_history(me, now->step, f.frame, cfg, f.history.data());
 
   // Social grid: cell (i_lon, i_lat), i_lon = 0 farthest ahead, i_lat = 0 leftmost; index i_lon*lat + i_lat.
@@ -178,7 +198,7 @@ AgentFeatures encode_agent(const std::vector<core::ObservedObstacle>& observed, 
     if (j < 0) continue;
     f.neighbour_cells.push_back(cell);
     const std::size_t off = f.neighbour_histories.size();
-    f.neighbour_histories.resize(off + static_cast<std::size_t>(h) * 3);
+    f.neighbour_histories.resize(off + row);
     encode_history(observed[static_cast<std::size_t>(j)], now->step, f.frame, cfg, f.neighbour_histories.data() + off);
   }
   rasterise_map(map, f.frame, cfg, f.map);

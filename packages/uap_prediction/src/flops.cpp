@@ -30,7 +30,7 @@ NetworkFlops network_flops(const NetworkConfig& c) {
   NetworkFlops n;
   n.modes = c.modes;
 
-  n.encoder_per_history = linear(H, 3, E);
+  n.encoder_per_history = linear(H, fc.history_channels(), E);
   n.encoder_per_history += elementwise(H * E);         // leaky ReLU
   n.encoder_per_history += linear(H, E, 3 * He);       // input projection of every step
   n.encoder_per_history += H * gru_step(He);

@@ -95,6 +95,7 @@ void read_features(const YAML::Node& n, FeatureConfig& f, const Ctx& c) {
     else if (k == "map_res_m") f.map_res_m = get<double>(kv.second, key, c);
     else if (k == "map_ahead_m") f.map_ahead_m = get<double>(kv.second, key, c);
     else if (k == "position_scale_m") f.position_scale_m = get<double>(kv.second, key, c);
+    else if (k == "kinematics") f.kinematics = get<bool>(kv.second, key, c);
     else c.fail(key, "unknown key");
   }
 }
@@ -278,6 +279,8 @@ std::string to_yaml(const ModelConfig& m) {
   e << YAML::Key << "map_px" << YAML::Value << f.map_px << YAML::Key << "map_res_m" << YAML::Value << f.map_res_m;
   e << YAML::Key << "map_ahead_m" << YAML::Value << f.map_ahead_m;
   e << YAML::Key << "position_scale_m" << YAML::Value << f.position_scale_m;
+  // Written only when on, so that the model files of the position-only models stay as they were.
+  if (f.kinematics) e << YAML::Key << "kinematics" << YAML::Value << true;
   e << YAML::EndMap << YAML::EndMap;
   const DataSource& d = m.data;
   auto sampling = [&e](const char* key, const DatasetConfig& s) {

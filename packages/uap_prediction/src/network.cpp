@@ -59,7 +59,7 @@ double bivariate_nll(double dx, double dy, double sx, double sy, double rho) {
 
 WaleNetImpl::WaleNetImpl(const NetworkConfig& c) : cfg(c) {
   const FeatureConfig& f = c.features;
-  embed = register_module("embed", torch::nn::Linear(3, c.embedding));
+  embed = register_module("embed", torch::nn::Linear(f.history_channels(), c.embedding));
   encoder = register_module("encoder", torch::nn::GRU(torch::nn::GRUOptions(c.embedding, c.encoder).batch_first(true)));
   dyn = register_module("dyn", torch::nn::Linear(c.encoder, c.dynamics));
   soc1 = register_module("soc1", torch::nn::Conv2d(torch::nn::Conv2dOptions(c.encoder, c.social_channels, 3)));
@@ -325,44 +325,46 @@ torch::Tensor tensor_of(std::vector<float>& v, std::vector<std::int64_t> shape) 
 Batch make_batch(const Dataset& d, const std::vector<std::size_t>& idx, std::size_t begin, std::size_t end) {
   const FeatureConfig& f = d.features;
   const auto H = static_cast<std::size_t>(f.history_steps), T = static_cast<std::size_t>(f.future_steps);
+  const auto C = static_cast<std::size_t>(f.history_channels());
   const auto P2 = static_cast<std::size_t>(f.map_px) * static_cast<std::size_t>(f.map_px);
   const std::size_t B = end - begin;
-  std::vector<float> hist(B * H * 3), fut(B * T * 2), mask(B * T), map(B * P2), nbh;
+  std::vector<float> hist(B * H * C), fut(B * T * 2), mask(B * T), map(B * P2), nbh;
   std::vector<std::int64_t> nbi;
   for (std::size_t r = 0; r < B; ++r) {
     const std::size_t i = idx[begin + r];
-    std::copy_n(d.history.begin() + static_cast<std::ptrdiff_t>(i * H * 3), H * 3, hist.begin() + static_cast<std::ptrdiff_t>(r * H * 3));
+    std::copy_n(d.history.begin() + static_cast<std::ptrdiff_t>(i * H * C), H * C, hist.begin() + static_cast<std::ptrdiff_t>(r * H * C));
     std::copy_n(d.future.begin() + static_cast<std::ptrdiff_t>(i * T * 2), T * 2, fut.begin() + static_cast<std::ptrdiff_t>(r * T * 2));
     std::copy_n(d.future_mask.begin() + static_cast<std::ptrdiff_t>(i * T), T, mask.begin() + static_cast<std::ptrdiff_t>(r * T));
     for (std::size_t p = 0; p < P2; ++p) map[r * P2 + p] = static_cast<float>(d.map[i * P2 + p]) / 254.0F;
     for (auto j = static_cast<std::size_t>(d.nb_offset[i]); j < static_cast<std::size_t>(d.nb_offset[i + 1]); ++j) {
       nbi.push_back(static_cast<std::int64_t>(r) * f.grid_cells() + d.nb_cell[j]);
-      nbh.insert(nbh.end(), d.nb_history.begin() + static_cast<std::ptrdiff_t>(j * H * 3),
-                 d.nb_history.begin() + static_cast<std::ptrdiff_t>((j + 1) * H * 3));
+      nbh.insert(nbh.end(), d.nb_history.begin() + static_cast<std::ptrdiff_t>(j * H * C),
+                 d.nb_history.begin() + static_cast<std::ptrdiff_t>((j + 1) * H * C));
     }
   }
   Batch b;
   b.size = static_cast<std::int64_t>(B);
   const auto h = static_cast<std::int64_t>(H), t = static_cast<std::int64_t>(T), n = static_cast<std::int64_t>(nbi.size());
-  b.history = tensor_of(hist, {b.size, h, 3});
+  const auto c = static_cast<std::int64_t>(C);
+  b.history = tensor_of(hist, {b.size, h, c});
   b.future = tensor_of(fut, {b.size, t, 2});
   b.mask = tensor_of(mask, {b.size, t});
   b.map = tensor_of(map, {b.size, 1, f.map_px, f.map_px});
-  b.nb_history = n > 0 ? tensor_of(nbh, {n, h, 3}) : torch::zeros({0, h, 3});
+  b.nb_history = n > 0 ? tensor_of(nbh, {n, h, c}) : torch::zeros({0, h, c});
   b.nb_index = torch::from_blob(nbi.data(), {n}, torch::kInt64).clone();
   return b;
 }
 
 Batch make_batch(const std::vector<AgentFeatures>& agents, const FeatureConfig& f) {
-  const auto H = static_cast<std::size_t>(f.history_steps);
+  const auto H = static_cast<std::size_t>(f.history_steps), C = static_cast<std::size_t>(f.history_channels());
   const auto P2 = static_cast<std::size_t>(f.map_px) * static_cast<std::size_t>(f.map_px);
   std::vector<float> hist, map, nbh;
   std::vector<std::int64_t> nbi;
-  hist.reserve(agents.size() * H * 3);
+  hist.reserve(agents.size() * H * C);
   map.reserve(agents.size() * P2);
   for (std::size_t r = 0; r < agents.size(); ++r) {
     const AgentFeatures& a = agents[r];
-    if (a.history.size() != H * 3 || a.map.size() != P2 || a.neighbour_histories.size() != a.neighbour_cells.size() * H * 3) {
+    if (a.history.size() != H * C || a.map.size() != P2 || a.neighbour_histories.size() != a.neighbour_cells.size() * H * C) {
       throw std::invalid_argument("PredictionNetwork: agent features do not match the network's feature sizes");
     }
     hist.insert(hist.end(), a.history.begin(), a.history.end());
@@ -372,10 +374,10 @@ Batch make_batch(const std::vector<AgentFeatures>& agents, const FeatureConfig& 
   }
   Batch b;
   b.size = static_cast<std::int64_t>(agents.size());
-  const auto h = static_cast<std::int64_t>(H), n = static_cast<std::int64_t>(nbi.size());
-  b.history = tensor_of(hist, {b.size, h, 3});
+  const auto h = static_cast<std::int64_t>(H), n = static_cast<std::int64_t>(nbi.size()), c = static_cast<std::int64_t>(C);
+  b.history = tensor_of(hist, {b.size, h, c});
   b.map = tensor_of(map, {b.size, 1, f.map_px, f.map_px});
-  b.nb_history = n > 0 ? tensor_of(nbh, {n, h, 3}) : torch::zeros({0, h, 3});
+  b.nb_history = n > 0 ? tensor_of(nbh, {n, h, c}) : torch::zeros({0, h, c});
   b.nb_index = torch::from_blob(nbi.data(), {n}, torch::kInt64).clone();
   return b;
 }

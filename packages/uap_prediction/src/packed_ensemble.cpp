@@ -140,7 +140,8 @@ std::vector<RawPrediction> PackedEnsemble::predict(const std::vector<AgentFeatur
 
   // History encoder, time-major ([M, H, S, .]) so that every step reads one contiguous block.
   const torch::Tensor seqs = (N > 0 ? torch::cat({b.history, b.nb_history}, 0) : b.history).transpose(0, 1).contiguous();
-  torch::Tensor x = torch::baddbmm(emb_b_, seqs.reshape({1, H * S, 3}).expand({M, H * S, 3}), emb_w_);
+  const std::int64_t C = f.history_channels();
+  torch::Tensor x = torch::baddbmm(emb_b_, seqs.reshape({1, H * S, C}).expand({M, H * S, C}), emb_w_);
   torch::leaky_relu_(x, s);
   const torch::Tensor gi = torch::baddbmm(enc_bi_, x, enc_wih_).reshape({M, H, S, 3 * He});
   torch::Tensor he_buf = torch::empty({2, M, S, He});

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -49,6 +50,54 @@ TEST(EncodeAgent, ShapesMasksAndImputationOfAShortHistory) {
   EXPECT_NEAR(f.history[3 * 29], 0.0, 1e-6);
   EXPECT_LT(f.history[3 * 20], 0.0F);  // the car came from behind (it drives forward)
   EXPECT_EQ(f.neighbour_histories.size(), f.neighbour_cells.size() * static_cast<std::size_t>(cfg.history_steps * 3));
+}
+
+TEST(EncodeAgent, KinematicHistoryIsTheFiniteDifferencesOfThePositions) {
+  // A target accelerating uniformly along heading 0.6 rad: x(t) = v0 t + a t^2 / 2 along it, so in
+  // its own frame the backward difference of velocity is v0 + a (t - dt / 2) and of acceleration a.
+  FeatureConfig cfg;
+  cfg.kinematics = true;
+  ASSERT_EQ(cfg.history_channels(), 7);
+  const int H = cfg.history_steps, now = 40, gap = now - 10;  // step `gap` is not observed
+  const double yaw = 0.6, v0 = 4.0, acc = 1.5, dt = 0.1;
+  core::ObservedObstacle o;
+  o.id = 7;
+  for (int k = now - H + 1; k <= now; ++k) {
+    core::ObservedSample smp;
+    smp.step = k;
+    smp.observed = k != gap;
+    const double t = k * dt, along = v0 * t + 0.5 * acc * t * t;
+    smp.state.x = 5.0 + along * std::cos(yaw);
+    smp.state.y = -2.0 + along * std::sin(yaw);
+    smp.state.yaw = yaw;
+    o.history.push_back(smp);
+  }
+  const AgentFeatures f = encode_agent({o}, 0, MapSegments{}, cfg);
+  ASSERT_EQ(f.history.size(), static_cast<std::size_t>(H * 7));
+  const double scale = cfg.position_scale_m;
+  for (int i = 0; i < H; ++i) {
+    const int k = now - H + 1 + i;
+    const float* r = f.history.data() + static_cast<std::ptrdiff_t>(7 * i);
+    SCOPED_TRACE("step " + std::to_string(k));
+    EXPECT_EQ(r[6], k == gap ? 0.0F : 1.0F);
+    const bool has_v = i >= 1 && k != gap && k - 1 != gap;
+    const bool has_a = has_v && i >= 2 && k - 2 != gap;
+    const double v = has_v ? (v0 + acc * (k * dt - dt / 2)) / scale : 0.0;
+    EXPECT_NEAR(r[2], v, 2e-4);   // along the heading = the frame's x axis
+    EXPECT_NEAR(r[3], 0.0, 2e-4);
+    EXPECT_NEAR(r[4], has_a ? acc / scale : 0.0, 5e-3);
+    EXPECT_NEAR(r[5], 0.0, 5e-3);
+  }
+  // The positions are the default layout's, channel for channel.
+  FeatureConfig plain = cfg;
+  plain.kinematics = false;
+  const AgentFeatures g = encode_agent({o}, 0, MapSegments{}, plain);
+  for (int i = 0; i < H; ++i) {
+    EXPECT_EQ(f.history[static_cast<std::size_t>(7 * i)], g.history[static_cast<std::size_t>(3 * i)]);
+    EXPECT_EQ(f.history[static_cast<std::size_t>(7 * i + 1)], g.history[static_cast<std::size_t>(3 * i + 1)]);
+    EXPECT_EQ(f.history[static_cast<std::size_t>(7 * i + 6)], g.history[static_cast<std::size_t>(3 * i + 2)]);
+  }
+  EXPECT_NE(cfg.fingerprint(), plain.fingerprint());
 }
 
 TEST(EncodeAgent, SocialGridPutsNeighboursInTheRightCells) {
@@ -125,6 +174,20 @@ TEST(Dataset, SamplesHaveMaskedFuturesAndSurviveTheCache) {
   FeatureConfig other = cfg.features;
   other.map_px = 16;
   EXPECT_THROW((void)load_dataset(file, other), std::runtime_error);
+  other = cfg.features;
+  other.kinematics = true;  // a position-only cache is not read as a kinematic one
+  EXPECT_THROW((void)load_dataset(file, other), std::runtime_error);
+  {
+    DatasetConfig kin = cfg;
+    kin.features.kinematics = true;
+    Dataset k;
+    add_scenario_samples(s, 0, kin, {}, k);
+    ASSERT_EQ(k.size(), d.size());
+    EXPECT_EQ(k.history.size(), d.history.size() / 3 * 7);
+    EXPECT_EQ(k.nb_history.size(), d.nb_history.size() / 3 * 7);
+    save_dataset(k, file);
+    EXPECT_EQ(load_dataset(file, kin.features).history, k.history);
+  }
   {
     std::ofstream out(file, std::ios::binary | std::ios::trunc);
     out << "UAPDSET1garbage";

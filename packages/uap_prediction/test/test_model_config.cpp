@@ -34,6 +34,19 @@ TEST(ModelConfig, TheShippedConfigsReadAndRoundTrip) {
   EXPECT_GT(n, 0);
 }
 
+TEST(ModelConfig, KinematicHistoryIsReadWrittenOnlyWhenOnAndTypeChecked) {
+  const std::string base = "name: m\nnetwork:\n  features:\n";
+  const ModelConfig off = parse_model_config(base + "    history_steps: 30\n", "m.yaml");
+  EXPECT_FALSE(off.network.features.kinematics);
+  EXPECT_EQ(to_yaml(off).find("kinematics"), std::string::npos);  // the shipped models' files are unchanged
+  const ModelConfig on = parse_model_config(base + "    kinematics: true\n", "m.yaml");
+  EXPECT_TRUE(on.network.features.kinematics);
+  EXPECT_TRUE(parse_model_config(to_yaml(on), "back.yaml").network.features.kinematics);
+  const std::string e = error_of(base + "    kinematics: seven\n");
+  EXPECT_NE(e.find("m.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("features.kinematics"), std::string::npos) << e;
+}
+
 // "? :" (an empty key at the top level), then a list as a key inside a section: yaml-cpp's "bad
 // conversion" without the file or the key before the fix.
 TEST(ModelConfig, AKeyThatIsNotANameNamesTheFileAndLine) {

@@ -107,10 +107,34 @@ TEST(PredictionNetwork, OutputShapesAndBounds) {
   }
 }
 
+TEST(PredictionNetwork, AKinematicHistoryNetworkPredictsFromADatasetAsFromFeatures) {
+  DatasetConfig dc;
+  dc.features = small_net(HeadKind::sau, 1).features;
+  dc.features.kinematics = true;
+  dc.stride_steps = 10;
+  const scenario::Scenario s = test::straight_road(4, 90, 0.3);
+  Dataset d;
+  add_scenario_samples(s, 0, dc, {}, d);
+  ASSERT_GT(d.size(), 2U);
+  NetworkConfig c = small_net(HeadKind::sau, 1);
+  c.features = dc.features;
+  const PredictionNetwork n(c, 3);
+  const RawPrediction from_data = n.predict(d, 0, 1);
+  const auto obs = observe_recorded(s, d.step[0], c.features.history_steps);
+  std::size_t target = 0;
+  while (target < obs.size() && obs[target].id != d.obstacle_id[0]) ++target;
+  ASSERT_LT(target, obs.size());
+  const RawPrediction from_features = n.predict({encode_agent(obs, target, MapSegments::from_scenario(s), c.features)});
+  ASSERT_EQ(from_data.params.size(), from_features.params.size());
+  for (std::size_t i = 0; i < from_data.params.size(); ++i) EXPECT_NEAR(from_data.params[i], from_features.params[i], 1e-4);
+}
+
 TEST(PredictionNetwork, JointEnsembleDecodingEqualsMemberByMember) {
-  const Dataset d = scene_data(6, 0.2, 10);
   const scenario::Scenario s = test::straight_road(6, 60, 0.2);
-  const NetworkConfig c = small_net(HeadKind::lau, 3);
+  for (const bool kinematics : {false, true}) {
+  SCOPED_TRACE(kinematics ? "history with velocity and acceleration" : "history of positions");
+  NetworkConfig c = small_net(HeadKind::lau, 3);
+  c.features.kinematics = kinematics;
   std::vector<PredictionNetwork> members;
   for (int m = 0; m < 3; ++m) members.emplace_back(c, 40 + m);
   const auto obs = observe_recorded(s, 30, c.features.history_steps);
@@ -124,6 +148,7 @@ TEST(PredictionNetwork, JointEnsembleDecodingEqualsMemberByMember) {
     ASSERT_EQ(one.params.size(), joint[static_cast<std::size_t>(m)].params.size());
     for (std::size_t i = 0; i < one.params.size(); ++i) EXPECT_NEAR(one.params[i], joint[static_cast<std::size_t>(m)].params[i], 1e-4);
     for (std::size_t i = 0; i < one.weights.size(); ++i) EXPECT_NEAR(one.weights[i], joint[static_cast<std::size_t>(m)].weights[i], 1e-6);
+  }
   }
 }
 

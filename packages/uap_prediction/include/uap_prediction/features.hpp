@@ -13,6 +13,9 @@
 
 namespace uap::prediction {
 
+/// The step of every feature and prediction [s]: the networks work at 0.1 s.
+inline constexpr double kFeatureStepS = 0.1;
+
 /// Sizes of the inputs; they must match between a dataset and the network trained on it.
 struct FeatureConfig {
   int history_steps = 30;        ///< points of history including now (3 s at 0.1 s)
@@ -24,8 +27,13 @@ struct FeatureConfig {
   double map_res_m = 1.5;        ///< raster resolution [m/px]
   double map_ahead_m = 36.0;     ///< raster extent ahead of the target [m] (behind: map_px*res - ahead)
   double position_scale_m = 10.0;  ///< inputs are divided by this (keeps them O(1))
+  /// History channels: false = (x, y, valid); true = (x, y, vx, vy, ax, ay, valid), the velocity
+  /// and acceleration finite differences of the positions (the paper's inputs).
+  bool kinematics = false;
 
   [[nodiscard]] int grid_cells() const { return grid_lon * grid_lat; }
+  /// Floats per history step: 3, or 7 with kinematics.
+  [[nodiscard]] int history_channels() const { return kinematics ? 7 : 3; }
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
   /// A stable text of every field (dataset cache key, model files).
@@ -52,14 +60,17 @@ struct MapSegments {
 };
 
 /// The encoded inputs of one target (all float, row-major):
-///  history   [history_steps][3]  (x, y, valid) in the agent frame / position_scale, oldest first;
-///            missing early points repeat the earliest observed one (valid = 0)
+///  history   [history_steps][history_channels()]  (x, y, valid) in the agent frame / position_scale,
+///            oldest first; missing early points repeat the earliest observed one (valid = 0).
+///            With kinematics (x, y, vx, vy, ax, ay, valid): v_i = (p_i - p_{i-1}) / dt and
+///            a_i = (v_i - v_{i-1}) / dt (dt = kFeatureStepS, still / position_scale), each 0
+///            where it would need a point that is unobserved or before the window
 ///  neighbours: for each occupied grid cell, its index and the neighbour's history in the same layout
 ///  map       [map_px][map_px]  row = longitudinal (ahead first), column = lateral (left first)
 struct AgentFeatures {
   std::vector<float> history;
   std::vector<int> neighbour_cells;
-  std::vector<float> neighbour_histories;  ///< neighbour_cells.size() x history_steps x 3
+  std::vector<float> neighbour_histories;  ///< neighbour_cells.size() x history_steps x history_channels()
   std::vector<float> map;
   AgentFrame frame;
 };
