@@ -13,6 +13,7 @@
 
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -348,6 +349,27 @@ TEST(Methods, PredictionClearanceIsTheGapToThePredictedMeansAtTheSameSteps) {
   EXPECT_TRUE(std::isinf(sim::prediction_clearance(tr, ps, 4.5)));
 }
 
+/// The shipped methods file with `method`'s refiner given a CPU-time budget no solve reaches. The
+/// refiner stops Ipopt at 0.15 s of CPU time by default; on a slow build (the sanitizers' run took
+/// 3-5 times as long per solve) a solve near that budget ends differently from run to run, and
+/// then the runs differ for a reason that is not the one under test.
+fs::path methods_without_cpu_budget(const fs::path& dir, const std::string& method) {
+  std::ifstream in(fs::path(UAP_REPO_ROOT) / "packages/uap_refiner/config/refiner.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string refiner = text.str();
+  const std::string key = "max_cpu_time_s: 0.0";
+  const std::size_t at = refiner.find(key);
+  if (at == std::string::npos) throw std::runtime_error("refiner.yaml: no '" + key + "'");
+  refiner.replace(at, key.size(), "max_cpu_time_s: 1000.0");
+  fs::create_directories(dir);
+  std::ofstream(dir / "refiner.yaml") << refiner;
+  YAML::Node methods = YAML::LoadFile(methods_file().string());
+  methods["methods"][method]["refiner_config"] = (dir / "refiner.yaml").string();
+  std::ofstream(dir / "methods.yaml") << YAML::Dump(methods) << '\n';
+  return dir / "methods.yaml";
+}
+
 TEST(Methods, SharedPredictionsChangeNoResultAndCountTheirComputeTime) {
   // Two methods on one model (different risk models) and one of them with both planners: with
   // the memo, one worker runs every run of a scenario and the later runs reuse the first one's
@@ -357,7 +379,7 @@ TEST(Methods, SharedPredictionsChangeNoResultAndCountTheirComputeTime) {
   experiments::EvaluationRequest req;
   req.scenarios = fresh_scenarios(dir, 4, 31337);
   req.runs = {{"sau_lau_wr", "sampling"}, {"sau_lau_maxr", "sampling"}, {"sau_lau_maxr", "refined"}};
-  req.methods_file = methods_file();
+  req.methods_file = methods_without_cpu_budget(dir / "methods", "sau_lau_maxr");
   req.progress = false;
   const auto without = [&] {
     experiments::EvaluationRequest r = req;
