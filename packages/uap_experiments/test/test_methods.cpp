@@ -350,9 +350,9 @@ TEST(Methods, PredictionClearanceIsTheGapToThePredictedMeansAtTheSameSteps) {
 }
 
 /// The shipped methods file with `method`'s refiner given a CPU-time budget no solve reaches. The
-/// refiner stops Ipopt at 0.15 s of CPU time by default; on a slow build (the sanitizers' run took
-/// 3-5 times as long per solve) a solve near that budget ends differently from run to run, and
-/// then the runs differ for a reason that is not the one under test.
+/// refiner stops Ipopt at 0.15 s of CPU time by default; on a slow build (the sanitizers') a solve
+/// near that budget ends differently from run to run, and then the runs differ for a reason that
+/// is not the one under test.
 fs::path methods_without_cpu_budget(const fs::path& dir, const std::string& method) {
   std::ifstream in(fs::path(UAP_REPO_ROOT) / "packages/uap_refiner/config/refiner.yaml");
   std::stringstream text;
