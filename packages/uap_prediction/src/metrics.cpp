@@ -250,7 +250,7 @@ PredictionMetrics evaluate_predictions(const std::vector<std::filesystem::path>&
   MetricsAccumulator total(cfg.sigma_scale_probe);
   for (std::size_t i = 0; i < files.size(); ++i) {
     const scenario::Scenario s = scenario::read_scenario(files[i]);
-    if (std::abs(s.dt - 0.1) > 1e-9) {
+    if (std::abs(s.dt - kFeatureStepS) > 1e-9) {
       if (skipped) skipped->push_back(files[i].filename().string() + " (dt " + std::to_string(s.dt) + " s)");
     } else {
       const std::unique_ptr<core::Predictor> p = make(s);

@@ -189,8 +189,8 @@ torch::Tensor WaleNetImpl::posterior(const Batch& b, const torch::Tensor& ctx) {
   // metres; unrecorded steps zero), flattened into one layer: every step is seen directly. Metres,
   // not the inputs' scale: deviations are an order of magnitude smaller than positions, and scaled
   // like them they barely moved q at the start, so on a two-way fork half the seeds collapsed the
-  // latent before it separated the branches (test_cvae's fork: 5 of 10 seeds at 20 epochs; in
-  // metres, none).
+  // latent before it separated the branches (test_cvae's fork, its seed changed by hand: 5 of 10
+  // seeds at 20 epochs; in metres, 12 of 12 within 0.26 m of the branches at 30 epochs).
   const torch::Tensor dev =
       (b.future - cv_extrapolation(b) * cfg.features.position_scale_m) * b.mask.unsqueeze(2);
   const torch::Tensor h = lrelu(fut_embed(dev.flatten(1)), cfg.leaky_slope);  // [B, encoder]

@@ -82,7 +82,7 @@ core::PredictionSet NetworkPredictor::predict(const std::vector<core::ObservedOb
   if (horizon_steps < 1 || !std::isfinite(t0_s)) {
     throw std::invalid_argument("NetworkPredictor: need horizon_steps >= 1 and a finite t0");
   }
-  if (std::abs(dt_s - 0.1) > 1e-9) {
+  if (std::abs(dt_s - kFeatureStepS) > 1e-9) {
     throw std::invalid_argument("NetworkPredictor: the network predicts at dt = 0.1 s, asked for dt = " + std::to_string(dt_s));
   }
   const ModelConfig& cfg = model_->config();
