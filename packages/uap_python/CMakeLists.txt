@@ -37,6 +37,21 @@ if(BUILD_TESTING)
   add_test(NAME pytest_uap
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test
             --junitxml=${CMAKE_BINARY_DIR}/test_results/uap_python/pytest.xml)
-  set_tests_properties(pytest_uap PROPERTIES TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${CMAKE_INSTALL_PREFIX}/${UAP_PYTHON_DIR}/..;UAP_BINARY=${CMAKE_INSTALL_PREFIX}/bin/uap;UAP_REPO_ROOT=${UAP_REPO_ROOT}")
+  set(pytest_env "PYTHONPATH=${CMAKE_INSTALL_PREFIX}/${UAP_PYTHON_DIR}/..;UAP_BINARY=${CMAKE_INSTALL_PREFIX}/bin/uap;UAP_REPO_ROOT=${UAP_REPO_ROOT}")
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+    # ci/sanitize: the interpreter is not instrumented, so the ASan runtime has to be loaded before
+    # it, and libstdc++ with it (else ASan finds no __cxa_throw to wrap and aborts on the module's
+    # first exception). Leak checking is off for this test only: every allocation of a Python
+    # process runs through the interpreter, which frees none of its own objects at exit (273 kB of
+    # "leaks" in CPython and numpy, none in the module); the libraries the module wraps are
+    # leak-checked by their own C++ tests. Every other check stays on.
+    foreach(lib libasan.so libstdc++.so)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${lib} OUTPUT_VARIABLE path
+                      OUTPUT_STRIP_TRAILING_WHITESPACE)
+      list(APPEND preload ${path})
+    endforeach()
+    list(JOIN preload ":" preload)
+    list(APPEND pytest_env "LD_PRELOAD=${preload}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
+  set_tests_properties(pytest_uap PROPERTIES TIMEOUT 600 ENVIRONMENT "${pytest_env}")
 endif()

@@ -35,7 +35,7 @@ foreach(exe uap uap_write_samples)
 endforeach()
 
 uap_add_tests(TESTS test_cli test_cli_docs test_samples test_sim_cli test_risk_cli test_prediction_cli test_dds_cli test_experiments_cli test_bad_inputs test_determinism test_crash_safety
-  LIBS uap_cli
+  LIBS uap_cli yaml-cpp
   DEFINITIONS UAP_BINARY="$<TARGET_FILE:uap>"
               UAP_REPO_ROOT="${UAP_REPO_ROOT}"
               UAP_SHARED_SCENARIOS="${UAP_REPO_ROOT}/../shared/scenarios/commonroad")
@@ -50,7 +50,7 @@ endif()
 # not come up, it exits 77 and ctest reports the test skipped (never passed).
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
-  _uap_add_executable(test_slurm_cluster test/test_slurm_cluster.cpp "GTest::gtest"
+  _uap_add_executable(test_slurm_cluster test/test_slurm_cluster.cpp "GTest::gtest;yaml-cpp"
     "UAP_BINARY=\"$<TARGET_FILE:uap>\";UAP_REPO_ROOT=\"${UAP_REPO_ROOT}\"" "")
   add_dependencies(test_slurm_cluster uap)
   # timeout stops the test before ctest's TIMEOUT would kill ci/slurm-local itself (SIGKILL: no trap,

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <array>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 #include <sys/wait.h>
@@ -106,12 +108,48 @@ inline std::string without_md_column(const std::string& md, const std::string& n
   return out;
 }
 
+/// A copy of the shipped methods file in `dir` (DIR/methods.yaml) whose methods all give the refiner
+/// a CPU-time budget no solve reaches. The refiner stops Ipopt at 0.15 s of CPU time by default; on a
+/// slow build (the sanitizers' run takes 3-5 times as long per solve) a solve near that budget ends
+/// differently from run to run, and two runs then differ for a reason that is not the one under test.
+inline std::filesystem::path methods_without_cpu_budget(const std::filesystem::path& dir) {
+  const std::filesystem::path root(UAP_REPO_ROOT);
+  std::string refiner = read_file(root / "packages/uap_refiner/config/refiner.yaml");
+  const std::string key = "max_cpu_time_s: 0.0";
+  const std::size_t at = refiner.find(key);
+  if (at == std::string::npos) throw std::runtime_error("refiner.yaml: no '" + key + "'");
+  refiner.replace(at, key.size(), "max_cpu_time_s: 1000.0");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "refiner.yaml") << refiner;
+  YAML::Node methods = YAML::LoadFile((root / "scenarios/experiments/methods.yaml").string());
+  for (auto m : methods["methods"]) m.second["refiner_config"] = (dir / "refiner.yaml").string();
+  std::ofstream(dir / "methods.yaml") << YAML::Dump(methods) << '\n';
+  return dir / "methods.yaml";
+}
+
+/// A copy of the experiment plan `plan` in `dir` (DIR/plan.yaml, its suites' scenario folders made
+/// absolute) that reads methods_without_cpu_budget(dir).
+inline std::filesystem::path plan_without_cpu_budget(const std::filesystem::path& plan, const std::filesystem::path& dir) {
+  YAML::Node p = YAML::LoadFile(plan.string());
+  if (p["base"]) throw std::runtime_error(plan.string() + ": a plan with a base is not copied here");
+  for (auto s : p["experiments"]["suites"]) {
+    if (s.second["scenarios"]) {
+      const std::filesystem::path folder(s.second["scenarios"].as<std::string>());
+      if (folder.is_relative()) s.second["scenarios"] = (plan.parent_path() / folder).lexically_normal().string();
+    }
+  }
+  p["experiments"]["methods_file"] = methods_without_cpu_budget(dir).string();
+  std::ofstream(dir / "plan.yaml") << YAML::Dump(p) << '\n';
+  return dir / "plan.yaml";
+}
+
 /// Writes a small experiment plan to `plan`: one suite of the scenarios in `scenarios` (its first
 /// `quick_count` with --quick), one table `t` with the rows CV (cv) and Oracle (oracle), both
-/// planners, the given perception presets (a YAML list).
+/// planners, the given perception presets (a YAML list); its methods are the shipped ones without the
+/// refiner's CPU-time budget (methods_without_cpu_budget, in the plan's folder).
 inline void write_small_plan(const std::filesystem::path& plan, const std::filesystem::path& scenarios,
                              int quick_count, const std::string& perceptions = "[ideal]") {
-  const std::filesystem::path methods = std::filesystem::path(UAP_REPO_ROOT) / "scenarios/experiments/methods.yaml";
+  const std::filesystem::path methods = methods_without_cpu_budget(plan.parent_path() / "methods");
   std::ofstream out(plan);
   out << "experiments:\n"
       << "  methods_file: " << methods.string() << "\n"

@@ -185,9 +185,11 @@ TEST_F(SimCli, BadInputExitsTwo) {
   EXPECT_EQ(run("evaluate --scenarios " + gen().string() + " --method witness --shard 4/3").status, 2);
   EXPECT_EQ(run("generate --out " + (*dir_ / "x").string()).status, 2) << "--count is required";
   EXPECT_EQ(run("generate --out " + (*dir_ / "x").string() + " --count 2 --kinds roundabout").status, 2);
-  // The witness needs a solution file: a hand-built sample has none -> outcome error, exit 1.
+  // The witness needs a solution file: a hand-built sample has none -> a clear error, exit 2.
   const std::string sample = std::string(UAP_REPO_ROOT) + "/scenarios/samples/ZAM_UAPSample-1_1_T-1.xml";
-  if (fs::exists(sample)) EXPECT_EQ(run("run " + sample + " --method witness").status, 2);
+  if (fs::exists(sample)) {
+    EXPECT_EQ(run("run " + sample + " --method witness").status, 2);
+  }
 }
 
 }  // namespace

@@ -124,7 +124,10 @@ class SlurmCluster : public ::testing::Test {
 };
 
 TEST_F(SlurmCluster, QuickPlanAsTwoShardsAndAMergeGivesTheLocalTables) {
-  const fs::path plan = fs::path(UAP_REPO_ROOT) / "scenarios/experiments/paper.yaml";
+  // The paper's plan without the refiner's CPU-time budget: the local and the cluster runs then
+  // differ only in where their cells ran, even on a slow build (the sanitizers' one).
+  const fs::path plan = uap::tools::testing::plan_without_cpu_budget(
+      fs::path(UAP_REPO_ROOT) / "scenarios/experiments/paper.yaml", dir_ / "plan");
   const fs::path local = dir_ / "local", cluster = dir_ / "cluster";
   const auto local_run = run("experiments " + plan.string() + " --quick --jobs 2 --quiet --out " + local.string());
   ASSERT_EQ(local_run.status, 0) << local_run.out;
