@@ -93,7 +93,8 @@ endfunction()
 
 # uap_add_tests(TESTS name... LIBS lib... [DEFINITIONS def...] [INCLUDES dir...] [TIMEOUT s])
 # One GoogleTest executable per name from test/<name>.cpp, linked to LIBS and gtest_main, with the
-# project's warnings; its tests are discovered into CTest (TIMEOUT: per test, default CTest's).
+# project's warnings; its tests are discovered into CTest (TIMEOUT: per test, 3 times as long in a
+# sanitized build; default CTest's).
 function(uap_add_tests)
   if(NOT BUILD_TESTING)
     return()
@@ -104,6 +105,12 @@ function(uap_add_tests)
   # Listing the tests runs the binary; under ASan on a loaded 2-core machine a binary that loads
   # LibTorch and the method registry (uap_experiments' test_every_method) took over 60 s to list.
   set(_uap_discovery_timeout 300)
+  if(ARG_TIMEOUT AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    # A sanitized build (ci/sanitize) runs 3-5 times slower; the timeout is there to stop a hang, not
+    # to time the test (uap_sim's witness tests took 63-103 s alone under ASan, over 600 s on a
+    # loaded machine).
+    math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * 3")
+  endif()
   foreach(t IN LISTS ARG_TESTS)
     _uap_add_executable(${t} test/${t}.cpp "${ARG_LIBS};GTest::gtest_main" "${ARG_DEFINITIONS}" "${ARG_INCLUDES}")
     if(ARG_TIMEOUT)
