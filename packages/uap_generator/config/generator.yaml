@@ -64,6 +64,16 @@ generator:
   violation_margin_max_m: 8.0          # [m]
   violation_accel_mps2: 3.0            # the violator's acceleration once it goes [m/s^2]
   violation_max_distance_m: 12.0       # only a vehicle this close to its own stop line goes [m]
+  # --- parallel-road conflict: a cut-in into the witness's gap (0 = off; see config/trials/generator_cut_ins.yaml)
+  gap_cut_in_probability: 0.0     # chance per highway / merge scenario that a vehicle beside the witness cuts in ahead of it and brakes [-]
+  gap_cut_in_earliest_step: 5     # it starts at the first chance from a step drawn in [earliest, latest] on: early, while [step]
+  gap_cut_in_latest_step: 20      # the ego is still near the witness (the traffic is replayed) [step]
+  gap_cut_in_gap_min_m: 2.0       # the cutter's rear is this far ahead of the witness's front when it starts, at least ... [m]
+  gap_cut_in_gap_max_m: 8.0       # ... and at most [m]
+  gap_cut_in_max_dv_mps: 4.0      # and its speed within this of the witness's [m/s]
+  gap_cut_in_duration_s: 2.0      # its lane change [s]
+  gap_cut_in_brake_mps2: 6.0      # from halfway through the change it brakes this hard ... [m/s^2]
+  gap_cut_in_brake_s: 2.0         # ... for this long [s]
   # --- SAU: per-step control noise
   accel_noise_sigma_mps2: 0.3     # Gaussian noise on the commanded acceleration [m/s^2]
   lateral_noise_sigma_m: 0.03     # stationary σ of the AR(1) lateral offset in the lane [m]

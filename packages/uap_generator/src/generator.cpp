@@ -129,6 +129,15 @@ std::vector<Field> fields(GeneratorConfig& c) {
       {"violation_margin_max_m", &c.violation_margin_max_m, nullptr},
       {"violation_accel_mps2", &c.violation_accel_mps2, nullptr},
       {"violation_max_distance_m", &c.violation_max_distance_m, nullptr},
+      {"gap_cut_in_probability", &c.gap_cut_in_probability, nullptr},
+      {"gap_cut_in_earliest_step", nullptr, &c.gap_cut_in_earliest_step},
+      {"gap_cut_in_latest_step", nullptr, &c.gap_cut_in_latest_step},
+      {"gap_cut_in_gap_min_m", &c.gap_cut_in_gap_min_m, nullptr},
+      {"gap_cut_in_gap_max_m", &c.gap_cut_in_gap_max_m, nullptr},
+      {"gap_cut_in_max_dv_mps", &c.gap_cut_in_max_dv_mps, nullptr},
+      {"gap_cut_in_duration_s", &c.gap_cut_in_duration_s, nullptr},
+      {"gap_cut_in_brake_mps2", &c.gap_cut_in_brake_mps2, nullptr},
+      {"gap_cut_in_brake_s", &c.gap_cut_in_brake_s, nullptr},
       {"rare_behaviour_rate", &c.rare_behaviour_rate, nullptr},
       {"hard_brake_decel_mps2", &c.hard_brake_decel_mps2, nullptr},
       {"hard_brake_duration_s", &c.hard_brake_duration_s, nullptr},
@@ -242,6 +251,19 @@ GeneratorConfig load_generator_config(const std::filesystem::path& file) {
     throw std::runtime_error(file.string() +
                              ": generator: need violation_margin_min_m <= violation_margin_max_m and "
                              "violation_witness_decel_mps2 > 0");
+  }
+  if (!(c.gap_cut_in_probability >= 0.0 && c.gap_cut_in_probability <= 1.0)) {
+    throw std::runtime_error(file.string() + ": generator: gap_cut_in_probability must lie in [0, 1], got " +
+                             std::to_string(c.gap_cut_in_probability));
+  }
+  if (c.gap_cut_in_earliest_step < 0 || c.gap_cut_in_latest_step < c.gap_cut_in_earliest_step ||
+      !(c.gap_cut_in_gap_min_m >= 0.0 && c.gap_cut_in_gap_min_m <= c.gap_cut_in_gap_max_m) ||
+      !(c.gap_cut_in_max_dv_mps >= 0.0) || !(c.gap_cut_in_duration_s > 0.0) || !(c.gap_cut_in_brake_mps2 >= 0.0) ||
+      !(c.gap_cut_in_brake_s >= 0.0)) {
+    throw std::runtime_error(file.string() +
+                             ": generator: need 0 <= gap_cut_in_earliest_step <= gap_cut_in_latest_step, "
+                             "0 <= gap_cut_in_gap_min_m <= gap_cut_in_gap_max_m, gap_cut_in_duration_s > 0 and "
+                             "gap_cut_in_max_dv_mps, gap_cut_in_brake_mps2, gap_cut_in_brake_s >= 0");
   }
   return c;
 }

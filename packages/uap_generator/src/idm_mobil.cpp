@@ -4,6 +4,10 @@
 #include "rare_behaviours.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
 
 namespace uap::generator::gen {
 
@@ -81,6 +85,7 @@ double ParallelTraffic::v0_at(const Veh& v) const {
 double ParallelTraffic::parallel_accel(Veh& v, int self, int k) {
   double acc = 0.0;
   if (rare_accel(st_, v, k, acc)) return acc;
+  if (k >= v.gap_cut_brake_from && k < v.gap_cut_brake_until) return -c_.gap_cut_in_brake_mps2;
   const double v0 = v0_at(v);
   Leader L = leader_in(v.lane, v, self);
   if (v.target != kNone) {
@@ -104,6 +109,7 @@ void ParallelTraffic::consider_lane_change(int self, int k) {
   Veh& v = veh_[static_cast<std::size_t>(self)];
   const ParallelRoad& r = road_.parallel;
   if (v.target != kNone) return;
+  if (v.witness && k < witness_keeps_lane_until_) return;  // while a vehicle cuts into its gap
   const bool cut_in = late_cut_in_due(v, k);
   if (!cut_in && (k + v.id) % 5 != 0) return;
   if (v.s < 15.0 || v.s > r.ref.length() - 50.0) return;
@@ -151,7 +157,46 @@ void ParallelTraffic::consider_lane_change(int self, int k) {
   if (cut_in) start_late_cut_in(st_, v, k);
 }
 
+void ParallelTraffic::gap_cut_in(int k) {
+  if (st_.gap_cut_step < 0 || k < st_.gap_cut_step || veh_.empty()) return;
+  const Veh& w = veh_.front();
+  if (!w.witness || !w.alive || w.target != kNone || w.lane < 0) return;
+  const ParallelRoad& r = road_.parallel;
+  const Leader ahead = leader_in(w.lane, w, 0);
+  std::vector<int> candidates;
+  for (std::size_t j = 1; j < veh_.size(); ++j) {
+    const Veh& o = veh_[j];
+    if (!o.alive || o.target != kNone || std::abs(o.lane - w.lane) != 1 || o.rare != Rare::none) continue;
+    if (o.lane == -1 && o.s < r.s_accel + 2.0) continue;  // still on the ramp
+    if (!r.exists(w.lane, o.s) || !r.exists(w.lane, o.s + 40.0)) continue;
+    const double gap = (o.s - w.s) - 0.5 * (o.len + w.len);
+    if (gap < c_.gap_cut_in_gap_min_m || gap > c_.gap_cut_in_gap_max_m) continue;
+    if (std::abs(o.v - w.v) > c_.gap_cut_in_max_dv_mps) continue;
+    // into the gap: the witness's leader (if any) lies ahead of the cutter, with room for it
+    if (ahead.found && ahead.gap < gap + o.len + c_.gap_cut_in_gap_min_m) continue;
+    candidates.push_back(static_cast<int>(j));
+  }
+  if (candidates.empty()) {
+    if (k >= c_.gap_cut_in_latest_step + 30) st_.gap_cut_step = -1;  // no chance came: none
+    return;
+  }
+  Veh& o = veh_[static_cast<std::size_t>(candidates[static_cast<std::size_t>(rng_.integer(0, static_cast<int>(candidates.size()) - 1))])];
+  o.target = w.lane;
+  o.lc_t = 0.0;
+  o.lc_T = c_.gap_cut_in_duration_s;
+  o.gap_cut_brake_from = k + static_cast<int>(std::lround(0.5 * c_.gap_cut_in_duration_s / kDt));
+  o.gap_cut_brake_until = o.gap_cut_brake_from + static_cast<int>(std::lround(c_.gap_cut_in_brake_s / kDt));
+  st_.flag_conflict(o, "gap_cut_in", k);
+  witness_keeps_lane_until_ = o.gap_cut_brake_until;
+  st_.gap_cut_step = -1;
+  if (std::getenv("UAP_GEN_DEBUG") != nullptr) {
+    std::fprintf(stderr, "k %d gap cut-in by %d (gap %.1f, v %.1f): witness v %.1f\n", k, o.id,
+                 (o.s - w.s) - 0.5 * (o.len + w.len), o.v, w.v);
+  }
+}
+
 void ParallelTraffic::step(int k) {
+  gap_cut_in(k);
   for (std::size_t i = 0; i < veh_.size(); ++i) {
     if (veh_[i].alive) veh_[i].a_next = parallel_accel(veh_[i], static_cast<int>(i), k);
   }

@@ -37,6 +37,11 @@ class ParallelTraffic {
   [[nodiscard]] double v0_at(const Veh& v) const;
   double parallel_accel(Veh& v, int self, int k);
   void consider_lane_change(int self, int k);
+  /// The cut-in into the witness's gap (GeneratorConfig::gap_cut_in_*): started at the first step
+  /// from TrafficState::gap_cut_step on where a vehicle beside the witness qualifies.
+  void gap_cut_in(int k);
+
+  int witness_keeps_lane_until_ = -1;  // the witness changes no lane before this step
 };
 
 }  // namespace uap::generator::gen

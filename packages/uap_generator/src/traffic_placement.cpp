@@ -4,6 +4,8 @@
 #include "junction.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 
 namespace uap::generator::gen {
 namespace {
@@ -80,6 +82,38 @@ void TrafficPlacement::place_parallel_traffic() {
       }
     }
   }
+  // Drawn after the ordinary traffic, so that with probability 0 nothing else changes.
+  if (c_.gap_cut_in_probability > 0.0 && rng_.chance(c_.gap_cut_in_probability)) {
+    st_.gap_cut_step = rng_.integer(c_.gap_cut_in_earliest_step, c_.gap_cut_in_latest_step);
+    place_cutter();
+  }
+}
+
+void TrafficPlacement::place_cutter() {
+  // A car in a lane next to the witness's, a little ahead of it, at its speed and with its desired
+  // speed, so that it is still beside its gap when the cut-in is due. It takes the place of the
+  // vehicles placed too close to it in that lane (they are never recorded).
+  const ParallelRoad& r = road_.parallel;
+  const Veh w = veh_[0];
+  if (w.lane < 0) return;  // a witness on the ramp: the merge is its conflict
+  std::vector<int> lanes;
+  for (const int t : {w.lane - 1, w.lane + 1}) {
+    if (t >= 0 && t < r.lanes && r.exists(t, w.s) && r.exists(t, w.s + 150.0)) lanes.push_back(t);
+  }
+  if (lanes.empty()) return;
+  const int lane = lanes[static_cast<std::size_t>(rng_.integer(0, static_cast<int>(lanes.size()) - 1))];
+  const VehicleClass cls = random_car(rng_);
+  const double s = w.s + 0.5 * (w.len + cls.len) + rng_.uniform(c_.gap_cut_in_gap_min_m, c_.gap_cut_in_gap_max_m);
+  for (Veh& o : veh_) {
+    if (!o.witness && o.lane == lane && std::abs(o.s - s) < 0.5 * (o.len + cls.len) + std::max(8.0, 0.8 * w.v)) o.alive = false;
+  }
+  Veh v = parallel_vehicle(lane, s, false, false);
+  v.v = w.v;
+  v.v0 = w.v0;
+  v.desired_lane = kNone;
+  const int i = st_.add_vehicle(v, cls, 0);
+  veh_[static_cast<std::size_t>(i)].rare = Rare::none;  // a cutter, nothing else
+  if (std::getenv("UAP_GEN_DEBUG") != nullptr) std::fprintf(stderr, "cutter placed lane %d s %.1f (witness lane %d s %.1f)\n", lane, s, w.lane, w.s);
 }
 
 // ------------------------------------------------------------ junctions

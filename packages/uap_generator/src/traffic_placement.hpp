@@ -34,6 +34,7 @@ class TrafficPlacement {
   std::vector<Veh>& veh_;
 
   Veh parallel_vehicle(int lane, double s, bool truck, bool witness);
+  void place_cutter();
   VehicleClass parallel_class(int lane);
   int pick_route(int arm);
   Veh junction_vehicle(int route, double s, bool witness);

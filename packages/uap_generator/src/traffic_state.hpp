@@ -41,6 +41,9 @@ struct Veh {
   bool violator = false;        ///< takes the junction though the witness holds a conflicting connector
   double violation_margin = 0.0;  ///< [m] drawn when it became a violator
   bool violated = false;        ///< has gone (the witness: has yielded to a violator)
+  // parallel-road conflict: cuts into the witness's gap and brakes in [brake_from, brake_until)
+  int gap_cut_brake_from = -1;
+  int gap_cut_brake_until = -1;
   // rare behaviour
   Rare rare = Rare::none;
   int rare_step = -1;
@@ -96,6 +99,9 @@ struct TrafficState {
   Traffic out;
   std::vector<Veh> veh;
   int next_id = 1000;
+  /// Parallel roads: the step from which a vehicle cuts into the witness's gap (drawn with the
+  /// initial traffic); -1 for none (GeneratorConfig::gap_cut_in_probability).
+  int gap_cut_step = -1;
 };
 
 }  // namespace uap::generator::gen

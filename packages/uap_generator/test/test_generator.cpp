@@ -10,10 +10,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -168,13 +171,84 @@ TEST(Generator, PriorityViolationsMakeTheWitnessYield) {
   EXPECT_GE(with_violation, n / 4) << "violations should be common with probability 1";
 }
 
+/// The scenarios of `n` seeds from `seed0` on, generated with `c`: highways, or highways and merges in turn.
+std::vector<generator::GeneratedScenario> parallel_roads(const generator::GeneratorConfig& c, int n, std::uint64_t seed0,
+                                                         bool merges = true) {
+  std::vector<generator::GeneratedScenario> out;
+  for (int i = 0; i < n; ++i) {
+    const auto kind = i % 2 == 0 || !merges ? generator::ScenarioKind::highway : generator::ScenarioKind::merge;
+    out.push_back(generator::generate_scenario(kind, seed0 + static_cast<std::uint64_t>(i), "ZAM_UAPTest-1_1_T-1", c));
+  }
+  return out;
+}
+
+int with_conflict(const std::vector<generator::GeneratedScenario>& gs, const std::string& behaviour) {
+  return static_cast<int>(std::count_if(gs.begin(), gs.end(), [&](const auto& g) {
+    return std::any_of(g.conflicts.begin(), g.conflicts.end(), [&](const auto& e) { return e.behaviour == behaviour; });
+  }));
+}
+
+TEST(Generator, GapCutInsEndAheadOfTheWitnessInItsLaneAndBrake) {
+  generator::GeneratorConfig c;
+  c.gap_cut_in_probability = 1.0;
+  const auto gs = parallel_roads(c, 24, 930000);
+  for (const auto& g : gs) {
+    ASSERT_LE(g.conflicts.size(), 1u) << "one cut-in per scenario";
+    if (g.conflicts.empty()) continue;
+    const auto& event = g.conflicts.front();
+    EXPECT_EQ(event.behaviour, "gap_cut_in");
+    const auto it = std::find_if(g.scenario.obstacles.begin(), g.scenario.obstacles.end(),
+                                 [&](const auto& o) { return o.id == event.obstacle_id; });
+    ASSERT_NE(it, g.scenario.obstacles.end()) << "the cutter is written";
+    const auto& w = g.solution.trajectory.states;
+    const int k = event.step, done = event.step + static_cast<int>(std::lround(c.gap_cut_in_duration_s / 0.1));
+    ASSERT_LT(static_cast<std::size_t>(done), w.size()) << g.scenario.benchmark_id;
+    const auto rel = [&](int step) {  // the cutter in the witness's frame: (ahead, left)
+      const auto o = it->state_at(step);
+      EXPECT_TRUE(o.has_value()) << g.scenario.benchmark_id << " step " << step;
+      const core::State& s = w[static_cast<std::size_t>(step)];
+      const core::Vec2 d = o->position - core::Vec2(s.x, s.y);
+      return core::Vec2(d.x() * std::cos(s.yaw) + d.y() * std::sin(s.yaw), -d.x() * std::sin(s.yaw) + d.y() * std::cos(s.yaw));
+    };
+    // Beside the witness, a lane over, a little ahead when it starts; in its lane, ahead, when done.
+    const core::Vec2 before = rel(k), after = rel(done);
+    EXPECT_GT(std::abs(before.y()), 2.5) << g.scenario.benchmark_id;
+    EXPECT_GT(before.x(), 0.0) << g.scenario.benchmark_id;
+    EXPECT_LT(before.x(), 4.5 + c.gap_cut_in_gap_max_m + 0.5) << g.scenario.benchmark_id;
+    EXPECT_LT(std::abs(after.y()), 0.6) << g.scenario.benchmark_id;
+    EXPECT_GT(after.x(), 0.0) << g.scenario.benchmark_id;
+    // It brakes from halfway through, for gap_cut_in_brake_s, by gap_cut_in_brake_mps2 (less its noise).
+    const int from = k + static_cast<int>(std::lround(0.5 * c.gap_cut_in_duration_s / 0.1));
+    const auto v0 = it->state_at(from), v1 = it->state_at(from + static_cast<int>(std::lround(c.gap_cut_in_brake_s / 0.1)));
+    ASSERT_TRUE(v0.has_value() && v1.has_value());
+    EXPECT_LT(v1->velocity, std::max(0.5, v0->velocity - 0.6 * c.gap_cut_in_brake_mps2 * c.gap_cut_in_brake_s)) << g.scenario.benchmark_id;
+  }
+  // On highways (a merge's witness mostly starts on the ramp: no cut-in there) most have one.
+  EXPECT_GE(with_conflict(parallel_roads(c, 24, 930100, false), "gap_cut_in"), 12) << "with probability 1";
+}
+
+TEST(Generator, GapCutInsComeWithTheirProbability) {
+  generator::GeneratorConfig c;
+  c.gap_cut_in_probability = 0.5;
+  const auto half = with_conflict(parallel_roads(c, 60, 940000, false), "gap_cut_in");
+  c.gap_cut_in_probability = 1.0;
+  const auto all = with_conflict(parallel_roads(c, 60, 940000, false), "gap_cut_in");
+  // the share of scenarios where one can happen (all / 60) times the probability, within binomial noise
+  EXPECT_NEAR(static_cast<double>(half), 0.5 * all, 3.0 * std::sqrt(0.25 * all) + 1.0) << half << " of " << all;
+  EXPECT_EQ(with_conflict(parallel_roads(generator::GeneratorConfig{}, 20, 940000), "gap_cut_in"), 0);
+}
+
 TEST(Generator, ViolationParametersAreInertWhileTheProbabilityIsZero) {
-  // The default (probability 0) draws nothing for violations: the other keys change nothing.
+  // The defaults (probabilities 0) draw nothing for violations or cut-ins: their other keys change nothing.
   generator::GeneratorConfig c;
   c.violation_margin_max_m = 20.0;
   c.violation_witness_decel_mps2 = 8.0;
   c.violation_accel_mps2 = 5.0;
-  for (const auto kind : {generator::ScenarioKind::intersection, generator::ScenarioKind::tjunction}) {
+  c.gap_cut_in_gap_max_m = 30.0;
+  c.gap_cut_in_brake_mps2 = 8.0;
+  c.gap_cut_in_earliest_step = 5;
+  for (const auto kind : {generator::ScenarioKind::intersection, generator::ScenarioKind::tjunction,
+                          generator::ScenarioKind::highway, generator::ScenarioKind::merge}) {
     const auto a = generator::generate_scenario(kind, 4242, "ZAM_UAPTest-1_1_T-1");
     const auto b = generator::generate_scenario(kind, 4242, "ZAM_UAPTest-1_1_T-1", c);
     EXPECT_EQ(scenario::write_scenario_string(a.scenario), scenario::write_scenario_string(b.scenario));
@@ -207,6 +281,15 @@ TEST(Generator, ConfigFileEqualsTheDefaults) {
   EXPECT_DOUBLE_EQ(c.priority_violation_probability, d.priority_violation_probability);
   EXPECT_DOUBLE_EQ(c.violation_witness_decel_mps2, d.violation_witness_decel_mps2);
   EXPECT_DOUBLE_EQ(c.violation_margin_max_m, d.violation_margin_max_m);
+  EXPECT_DOUBLE_EQ(c.gap_cut_in_probability, d.gap_cut_in_probability);
+  EXPECT_EQ(c.gap_cut_in_earliest_step, d.gap_cut_in_earliest_step);
+  EXPECT_EQ(c.gap_cut_in_latest_step, d.gap_cut_in_latest_step);
+  EXPECT_DOUBLE_EQ(c.gap_cut_in_gap_min_m, d.gap_cut_in_gap_min_m);
+  EXPECT_DOUBLE_EQ(c.gap_cut_in_gap_max_m, d.gap_cut_in_gap_max_m);
+  EXPECT_DOUBLE_EQ(c.gap_cut_in_max_dv_mps, d.gap_cut_in_max_dv_mps);
+  EXPECT_DOUBLE_EQ(c.gap_cut_in_duration_s, d.gap_cut_in_duration_s);
+  EXPECT_DOUBLE_EQ(c.gap_cut_in_brake_mps2, d.gap_cut_in_brake_mps2);
+  EXPECT_DOUBLE_EQ(c.gap_cut_in_brake_s, d.gap_cut_in_brake_s);
 }
 
 TEST(Generator, AViolationProbabilityOutsideZeroToOneNamesTheFileAndKey) {

@@ -95,6 +95,20 @@ struct GeneratorConfig {
   double violation_margin_max_m = 8.0;
   double violation_accel_mps2 = 3.0;      ///< the violator's acceleration once it goes
   double violation_max_distance_m = 12.0; ///< only from this close to its own stop line
+  // parallel-road conflict: a cut-in into the witness's gap (off by default; config/trials/generator_cut_ins.yaml)
+  /// Chance per highway / merge scenario that a vehicle beside the witness, a little ahead of it,
+  /// changes into the witness's lane in front of it and brakes there; the witness follows by IDM.
+  double gap_cut_in_probability = 0.0;
+  /// Early, while the ego (which starts as the witness) is still close to where the witness is: the
+  /// traffic is replayed, so a cut-in long after the start happens wherever the witness then is.
+  int gap_cut_in_earliest_step = 5;      ///< not before this step; the first chance after a step drawn in [earliest, latest]
+  int gap_cut_in_latest_step = 20;       ///< [step]
+  double gap_cut_in_gap_min_m = 2.0;     ///< the cutter's rear this far ahead of the witness's front, at least ...
+  double gap_cut_in_gap_max_m = 8.0;     ///< ... and at most, when it starts [m]
+  double gap_cut_in_max_dv_mps = 4.0;    ///< |cutter speed - witness speed| at most this when it starts [m/s]
+  double gap_cut_in_duration_s = 2.0;    ///< its lane change [s]
+  double gap_cut_in_brake_mps2 = 6.0;    ///< from halfway through the change it brakes this hard ... [m/s^2]
+  double gap_cut_in_brake_s = 2.0;       ///< ... for this long [s]
   // SAU
   double accel_noise_sigma_mps2 = 0.3;
   double lateral_noise_sigma_m = 0.03;
