@@ -223,12 +223,83 @@ scenario::ObstacleState obstacle_state(const Track& t, std::size_t i, int step) 
 
 }  // namespace
 
+namespace {
+
+/// Throws std::runtime_error "WHERE: need ..." for values out of range.
+void check_ranges(const GeneratorConfig& c, const std::string& file) {
+  if (c.goal_step_min < c.goal_window_before_steps + 1 || c.goal_step_max < c.goal_step_min ||
+      c.junction_goal_step_max < c.goal_step_min || c.max_attempts < 1 ||
+      !(c.keep_radius_m >= 0.0)) {
+    throw std::runtime_error(file + ": generator: need goal_window_before_steps < goal_step_min <= goal_step_max and junction_goal_step_max, max_attempts >= 1, keep_radius_m >= 0");
+  }
+  if (!(c.priority_violation_probability >= 0.0 && c.priority_violation_probability <= 1.0)) {
+    throw std::runtime_error(file + ": generator: priority_violation_probability must lie in [0, 1], got " +
+                             std::to_string(c.priority_violation_probability));
+  }
+  if (!(c.violation_margin_min_m <= c.violation_margin_max_m) || !(c.violation_witness_decel_mps2 > 0.0)) {
+    throw std::runtime_error(file +
+                             ": generator: need violation_margin_min_m <= violation_margin_max_m and "
+                             "violation_witness_decel_mps2 > 0");
+  }
+  if (!(c.gap_cut_in_probability >= 0.0 && c.gap_cut_in_probability <= 1.0)) {
+    throw std::runtime_error(file + ": generator: gap_cut_in_probability must lie in [0, 1], got " +
+                             std::to_string(c.gap_cut_in_probability));
+  }
+  if (c.gap_cut_in_earliest_step < 0 || c.gap_cut_in_latest_step < c.gap_cut_in_earliest_step ||
+      !(c.gap_cut_in_gap_min_m >= 0.0 && c.gap_cut_in_gap_min_m <= c.gap_cut_in_gap_max_m) ||
+      !(c.gap_cut_in_max_dv_mps >= 0.0) || !(c.gap_cut_in_duration_s > 0.0) || !(c.gap_cut_in_brake_mps2 >= 0.0) ||
+      !(c.gap_cut_in_brake_s >= 0.0)) {
+    throw std::runtime_error(file +
+                             ": generator: need 0 <= gap_cut_in_earliest_step <= gap_cut_in_latest_step, "
+                             "0 <= gap_cut_in_gap_min_m <= gap_cut_in_gap_max_m, gap_cut_in_duration_s > 0 and "
+                             "gap_cut_in_max_dv_mps, gap_cut_in_brake_mps2, gap_cut_in_brake_s >= 0");
+  }
+}
+
+}  // namespace
+
+GeneratorConfig test_split_config(const GeneratorConfig& c) {
+  GeneratorConfig t = c;
+  t.test_split_overrides.clear();
+  auto fs = fields(t);
+  for (const auto& [key, value] : c.test_split_overrides) {
+    const auto it = std::find_if(fs.begin(), fs.end(), [&](const Field& f) { return key == f.name; });
+    if (it == fs.end()) throw std::invalid_argument("generator: test_split: unknown key '" + key + "'");
+    if (it->d != nullptr) {
+      *it->d = value;
+    } else {
+      if (!(std::isfinite(value) && value == std::round(value))) {
+        throw std::invalid_argument("generator: test_split: key '" + key + "' needs an integer, got " + std::to_string(value));
+      }
+      *it->i = static_cast<int>(value);
+    }
+  }
+  return t;
+}
+
 GeneratorConfig load_generator_config(const std::filesystem::path& file) {
   GeneratorConfig c;
   const YAML::Node g = core::load_yaml_map(file, "generator", "generator config");
   auto fs = fields(c);
   for (const auto& kv : g) {
     const std::string key = kv.first.as<std::string>();
+    if (key == "test_split") {
+      if (!kv.second.IsMap()) throw std::runtime_error(file.string() + ": generator: test_split: must be a map of generator keys");
+      for (const auto& t : kv.second) {
+        const std::string name = t.first.as<std::string>();
+        const auto f = std::find_if(fs.begin(), fs.end(), [&](const Field& x) { return name == x.name; });
+        if (f == fs.end()) throw std::runtime_error(file.string() + ": generator: test_split: unknown key '" + name + "'");
+        try {
+          c.test_split_overrides[name] = f->d != nullptr ? t.second.as<double>() : static_cast<double>(t.second.as<int>());
+        } catch (const YAML::Exception& e) {
+          throw std::runtime_error(file.string() + ": generator: test_split: key '" + name + "': " + e.what());
+        }
+        if (!std::isfinite(c.test_split_overrides[name])) {
+          throw std::runtime_error(file.string() + ": generator: test_split: key '" + name + "' is not a finite number");
+        }
+      }
+      continue;
+    }
     const auto it = std::find_if(fs.begin(), fs.end(), [&](const Field& f) { return key == f.name; });
     if (it == fs.end()) throw std::runtime_error(file.string() + ": generator: unknown key '" + key + "'");
     try {
@@ -238,33 +309,8 @@ GeneratorConfig load_generator_config(const std::filesystem::path& file) {
       throw std::runtime_error(file.string() + ": generator: key '" + key + "': " + e.what());
     }
   }
-  if (c.goal_step_min < c.goal_window_before_steps + 1 || c.goal_step_max < c.goal_step_min ||
-      c.junction_goal_step_max < c.goal_step_min || c.max_attempts < 1 ||
-      !(c.keep_radius_m >= 0.0)) {
-    throw std::runtime_error(file.string() + ": generator: need goal_window_before_steps < goal_step_min <= goal_step_max and junction_goal_step_max, max_attempts >= 1, keep_radius_m >= 0");
-  }
-  if (!(c.priority_violation_probability >= 0.0 && c.priority_violation_probability <= 1.0)) {
-    throw std::runtime_error(file.string() + ": generator: priority_violation_probability must lie in [0, 1], got " +
-                             std::to_string(c.priority_violation_probability));
-  }
-  if (!(c.violation_margin_min_m <= c.violation_margin_max_m) || !(c.violation_witness_decel_mps2 > 0.0)) {
-    throw std::runtime_error(file.string() +
-                             ": generator: need violation_margin_min_m <= violation_margin_max_m and "
-                             "violation_witness_decel_mps2 > 0");
-  }
-  if (!(c.gap_cut_in_probability >= 0.0 && c.gap_cut_in_probability <= 1.0)) {
-    throw std::runtime_error(file.string() + ": generator: gap_cut_in_probability must lie in [0, 1], got " +
-                             std::to_string(c.gap_cut_in_probability));
-  }
-  if (c.gap_cut_in_earliest_step < 0 || c.gap_cut_in_latest_step < c.gap_cut_in_earliest_step ||
-      !(c.gap_cut_in_gap_min_m >= 0.0 && c.gap_cut_in_gap_min_m <= c.gap_cut_in_gap_max_m) ||
-      !(c.gap_cut_in_max_dv_mps >= 0.0) || !(c.gap_cut_in_duration_s > 0.0) || !(c.gap_cut_in_brake_mps2 >= 0.0) ||
-      !(c.gap_cut_in_brake_s >= 0.0)) {
-    throw std::runtime_error(file.string() +
-                             ": generator: need 0 <= gap_cut_in_earliest_step <= gap_cut_in_latest_step, "
-                             "0 <= gap_cut_in_gap_min_m <= gap_cut_in_gap_max_m, gap_cut_in_duration_s > 0 and "
-                             "gap_cut_in_max_dv_mps, gap_cut_in_brake_mps2, gap_cut_in_brake_s >= 0");
-  }
+  check_ranges(c, file.string());
+  if (!c.test_split_overrides.empty()) check_ranges(test_split_config(c), file.string() + " (test_split)");
   return c;
 }
 
@@ -458,6 +504,7 @@ std::vector<DatasetEntry> generate_dataset(const DatasetRequest& req, std::ostre
   const std::vector<ScenarioKind> kinds = req.kinds.empty() ? parse_kinds("") : req.kinds;
   std::filesystem::create_directories(req.out);
   const auto splits = dataset_splits(req.count, req.seed);
+  const GeneratorConfig test_config = test_split_config(req.config);  // the epistemic shift, if any
   core::ProgressBar bar(progress, req.count, "generate");
   const auto lines = core::parallel_map(
       req.count, req.jobs,
@@ -466,7 +513,8 @@ std::vector<DatasetEntry> generate_dataset(const DatasetRequest& req, std::ostre
         const int index = i / static_cast<int>(kinds.size()) + 1;
         const std::uint64_t seed = gen::mix_seed(req.seed, static_cast<std::uint64_t>(i));
         const std::string id = generated_benchmark_id(kind, index);
-        const GeneratedScenario g = generate_scenario(kind, seed, id, req.config);
+        const bool shifted = splits[static_cast<std::size_t>(i)] == "test" && !req.config.test_split_overrides.empty();
+        const GeneratedScenario g = generate_scenario(kind, seed, id, shifted ? test_config : req.config);
         const auto file = req.out / (id + ".xml");
         scenario::write_scenario(g.scenario, file);
         write_solution(g.solution, solution_path_for(file));
@@ -487,6 +535,7 @@ std::vector<DatasetEntry> generate_dataset(const DatasetRequest& req, std::ostre
   nlohmann::json split = {{"seed", req.seed}, {"ratio", "3:1:1"}, {"train", nlohmann::json::array()},
                           {"validation", nlohmann::json::array()}, {"test", nlohmann::json::array()},
                           {"with_rare_behaviours", nlohmann::json::array()}};
+  if (!req.config.test_split_overrides.empty()) split["test_split_overrides"] = req.config.test_split_overrides;
   for (int i = 0; i < req.count; ++i) {
     std::vector<std::string> f;
     std::stringstream ss(lines[static_cast<std::size_t>(i)]);

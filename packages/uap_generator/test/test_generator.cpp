@@ -15,8 +15,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 namespace {
 
@@ -171,6 +175,13 @@ TEST(Generator, PriorityViolationsMakeTheWitnessYield) {
   EXPECT_GE(with_violation, n / 4) << "violations should be common with probability 1";
 }
 
+std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 /// The scenarios of `n` seeds from `seed0` on, generated with `c`: highways, or highways and merges in turn.
 std::vector<generator::GeneratedScenario> parallel_roads(const generator::GeneratorConfig& c, int n, std::uint64_t seed0,
                                                          bool merges = true) {
@@ -254,6 +265,68 @@ TEST(Generator, ViolationParametersAreInertWhileTheProbabilityIsZero) {
     EXPECT_EQ(scenario::write_scenario_string(a.scenario), scenario::write_scenario_string(b.scenario));
     EXPECT_TRUE(a.conflicts.empty());
   }
+}
+
+TEST(Generator, ATestSplitShiftChangesTheTestSplitOnly) {
+  const auto dir = std::filesystem::temp_directory_path() / ("uap_generator_shift_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "shift.yaml";
+  std::ofstream(file) << "generator:\n  test_split:\n    lane_width_m: 3.0\n    urban_speed_min_mps: 14.0\n"
+                         "    urban_speed_max_mps: 17.0\n";
+  generator::DatasetRequest req;
+  req.count = 10;
+  req.seed = 3;
+  req.config = generator::load_generator_config(file);
+  ASSERT_EQ(req.config.test_split_overrides.size(), 3u);
+  EXPECT_DOUBLE_EQ(req.config.lane_width_m, 3.5) << "the other splits keep the default";
+  req.out = dir / "shifted";
+  const auto shifted = generator::generate_dataset(req, nullptr);
+  req.config = generator::GeneratorConfig{};
+  req.out = dir / "plain";
+  (void)generator::generate_dataset(req, nullptr);
+  int tests = 0;
+  for (const auto& e : shifted) {
+    const auto sc = scenario::read_scenario(dir / "shifted" / e.file);
+    const auto& l = sc.lanelets.begin()->second;
+    const double width = (l.left_bound.front() - l.right_bound.front()).norm();
+    const bool same = read_file(dir / "shifted" / e.file) == read_file(dir / "plain" / e.file);
+    if (e.split == "test") {
+      ++tests;
+      EXPECT_NEAR(width, 3.0, 0.01) << e.file;
+      EXPECT_FALSE(same) << e.file;
+    } else {
+      EXPECT_NEAR(width, 3.5, 0.01) << e.file << " (" << e.split << ")";
+      EXPECT_TRUE(same) << e.file << " (" << e.split << ")";
+    }
+  }
+  EXPECT_EQ(tests, 2);
+  const std::string split = read_file(dir / "shifted" / "split.json");
+  EXPECT_NE(split.find("\"test_split_overrides\""), std::string::npos) << split;
+  EXPECT_NE(split.find("\"lane_width_m\": 3.0"), std::string::npos) << split;
+  EXPECT_EQ(read_file(dir / "plain" / "split.json").find("test_split"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Generator, ABadTestSplitNamesTheFileAndTheKey) {
+  const auto file = std::filesystem::temp_directory_path() / ("uap_generator_bad_shift_" + std::to_string(::getpid()) + ".yaml");
+  for (const auto& [body, needle] : std::vector<std::pair<std::string, std::string>>{
+           {"  test_split:\n    lane_widht_m: 3.0\n", "lane_widht_m"},
+           {"  test_split:\n    goal_step_min: 55.5\n", "goal_step_min"},
+           {"  test_split:\n    gap_cut_in_probability: 2.0\n", "gap_cut_in_probability"},
+           {"  test_split:\n    lane_width_m: .nan\n", "lane_width_m"},
+           {"  test_split: 3\n", "test_split"}}) {
+    std::ofstream(file) << "generator:\n" << body;
+    try {
+      (void)generator::load_generator_config(file);
+      ADD_FAILURE() << "accepted: " << body;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("test_split"), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove(file);
 }
 
 TEST(Generator, SplitIsThreeToOneToOne) {

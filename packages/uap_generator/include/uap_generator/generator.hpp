@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -128,10 +129,21 @@ struct GeneratorConfig {
   /// Only vehicles that come this close to the witness (centre distance, at some recorded step) are
   /// written; 0 writes every vehicle. Far vehicles never interact with the ego and only grow the files.
   double keep_radius_m = 90.0;
+  /// The epistemic shift (a config file's `test_split:` map): keys of this config, by their YAML
+  /// names, that take these values for the scenarios of a dataset's test split only
+  /// (generate_dataset); the training and validation splits keep the values above. Empty (the
+  /// default): every split is drawn alike.
+  std::map<std::string, double> test_split_overrides;
 };
 
-/// Reads a generator YAML file (config/generator.yaml format). Unknown keys are an error.
+/// Reads a generator YAML file (config/generator.yaml format). Unknown keys, wrong types and values
+/// out of range (in the main map or in `test_split:`) are errors naming the file and the key.
 [[nodiscard]] GeneratorConfig load_generator_config(const std::filesystem::path& file);
+
+/// `c` with its test_split_overrides applied (and none left): what the test split is drawn with.
+/// Throws std::invalid_argument for an unknown key, a non-integer value of an integer key, or a
+/// result out of range.
+[[nodiscard]] GeneratorConfig test_split_config(const GeneratorConfig& c);
 
 struct RareEvent {
   int obstacle_id = -1;
