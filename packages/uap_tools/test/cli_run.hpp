@@ -127,16 +127,22 @@ inline std::filesystem::path methods_without_cpu_budget(const std::filesystem::p
   return dir / "methods.yaml";
 }
 
-/// A copy of the experiment plan `plan` in `dir` (DIR/plan.yaml, its suites' scenario folders made
-/// absolute) that reads methods_without_cpu_budget(dir).
+/// A copy of the experiment plan `plan` in `dir` (DIR/plan.yaml, the paths it holds relative to its
+/// folder made absolute: suites' scenario folders, Table 1's models) that reads
+/// methods_without_cpu_budget(dir).
 inline std::filesystem::path plan_without_cpu_budget(const std::filesystem::path& plan, const std::filesystem::path& dir) {
   YAML::Node p = YAML::LoadFile(plan.string());
   if (p["base"]) throw std::runtime_error(plan.string() + ": a plan with a base is not copied here");
+  const auto absolute = [&](YAML::Node n) {
+    const std::filesystem::path path(n.as<std::string>());
+    if (path.is_relative()) n = (plan.parent_path() / path).lexically_normal().string();
+  };
   for (auto s : p["experiments"]["suites"]) {
-    if (s.second["scenarios"]) {
-      const std::filesystem::path folder(s.second["scenarios"].as<std::string>());
-      if (folder.is_relative()) s.second["scenarios"] = (plan.parent_path() / folder).lexically_normal().string();
-    }
+    if (s.second["scenarios"]) absolute(s.second["scenarios"]);
+  }
+  if (p["experiments"]["prediction"] && p["experiments"]["prediction"]["models"].IsSequence()) {
+    YAML::Node models = p["experiments"]["prediction"]["models"];
+    for (std::size_t i = 0; i < models.size(); ++i) absolute(models[i]);
   }
   p["experiments"]["methods_file"] = methods_without_cpu_budget(dir).string();
   std::ofstream(dir / "plan.yaml") << YAML::Dump(p) << '\n';
