@@ -1,7 +1,7 @@
 // Determinism through the binary (issue 21, item 5): the same command gives the same numbers with
-// one worker and with two — `uap evaluate` on generated and real scenarios, `uap generate`,
-// `uap experiments --quick` on a small plan — and `uap train` twice with one seed trains the same
-// model. Only the timing columns (plan_ms*, wall times) may differ.
+// one worker and with two — `uap evaluate` on generated scenarios, the shipped default suite and
+// real scenarios, `uap generate`, `uap experiments --quick` on a small plan — and `uap train` twice
+// with one seed trains the same model. Only the timing columns (plan_ms*, wall times) may differ.
 #include "cli_run.hpp"
 
 #include <algorithm>
@@ -65,6 +65,13 @@ void expect_same_evaluation(const fs::path& root, const std::string& scenarios, 
 
 TEST_F(Determinism, EvaluateOnGeneratedScenariosIsTheSameWithOneAndTwoWorkers) {
   expect_same_evaluation(*dir_ / "eval_gen", gen().string(), "cv,oracle,sau");
+}
+
+TEST_F(Determinism, EvaluateOnTheShippedDefaultSuiteIsTheSameWithOneAndTwoWorkers) {
+  // The suite the README's main command runs (60 generated scenarios, 15 of each kind).
+  const fs::path suite = fs::path(UAP_REPO_ROOT) / "scenarios/default";
+  ASSERT_TRUE(fs::exists(suite / "split.json")) << suite;
+  expect_same_evaluation(*dir_ / "eval_default", suite.string(), "cv,oracle");
 }
 
 TEST_F(Determinism, EvaluateOnRealScenariosIsTheSameWithOneAndTwoWorkers) {
