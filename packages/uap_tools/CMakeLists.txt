@@ -55,7 +55,14 @@ if(BUILD_TESTING)
   add_dependencies(test_slurm_cluster uap)
   # timeout stops the test before ctest's TIMEOUT would kill ci/slurm-local itself (SIGKILL: no trap,
   # the daemons would stay); on its SIGTERM ci/slurm-local's trap stops the cluster.
+  # Three times as long in a sanitized build, as uap_add_tests does (under ASan the quick paper plan,
+  # local and on the cluster, ran past 900 s).
+  set(slurm_limit 900)
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    set(slurm_limit 2700)
+  endif()
+  math(EXPR slurm_ctest_limit "${slurm_limit} + 60")
   add_test(NAME test_slurm_cluster
-    COMMAND ${UAP_REPO_ROOT}/ci/slurm-local run timeout --kill-after=10 900 $<TARGET_FILE:test_slurm_cluster>)
-  set_tests_properties(test_slurm_cluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 960)
+    COMMAND ${UAP_REPO_ROOT}/ci/slurm-local run timeout --kill-after=10 ${slurm_limit} $<TARGET_FILE:test_slurm_cluster>)
+  set_tests_properties(test_slurm_cluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${slurm_ctest_limit})
 endif()
