@@ -4,8 +4,6 @@
 #include "junction.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 
 namespace uap::generator::gen {
 namespace {
@@ -113,7 +111,6 @@ void TrafficPlacement::place_cutter() {
   v.desired_lane = kNone;
   const int i = st_.add_vehicle(v, cls, 0);
   veh_[static_cast<std::size_t>(i)].rare = Rare::none;  // a cutter, nothing else
-  if (std::getenv("UAP_GEN_DEBUG") != nullptr) std::fprintf(stderr, "cutter placed lane %d s %.1f (witness lane %d s %.1f)\n", lane, s, w.lane, w.s);
 }
 
 // ------------------------------------------------------------ junctions
