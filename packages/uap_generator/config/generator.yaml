@@ -64,6 +64,11 @@ generator:
   violation_margin_max_m: 8.0          # [m]
   violation_accel_mps2: 3.0            # the violator's acceleration once it goes [m/s^2]
   violation_max_distance_m: 12.0       # only a vehicle this close to its own stop line goes [m]
+  # --- junction conflict: a turn across the witness's path without yielding (0 = off; see config/trials/generator_turns_across.yaml)
+  turn_across_probability: 0.0         # chance that a turning vehicle whose connector conflicts with the witness's keeps its speed and turns [-]
+  turn_across_time_window_s: 2.0       # it turns when its time to its stop line is within this of the witness's [s]
+  turn_across_yield_decel_mps2: 3.0    # it keeps its speed while it could still stop with this; then it yields after all [m/s^2]
+  turn_across_min_speed_mps: 4.0       # and turns only at this speed or faster [m/s]
   # --- parallel-road conflict: a cut-in into the witness's gap (0 = off; see config/trials/generator_cut_ins.yaml)
   gap_cut_in_probability: 0.0     # chance per highway / merge scenario that a vehicle beside the witness cuts in ahead of it and brakes [-]
   gap_cut_in_earliest_step: 5     # it starts at the first chance from a step drawn in [earliest, latest] on: early, while [step]

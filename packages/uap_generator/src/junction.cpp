@@ -18,16 +18,28 @@ Where where_on(const Route& r, double s) {
 }
 
 void draw_priority_violation(TrafficState& st, Veh& v) {
-  if (st.c.priority_violation_probability <= 0.0 || st.veh.empty() || !st.veh.front().witness) return;
+  const double p_violation = st.c.priority_violation_probability;
+  const double p_turn = st.c.turn_across_probability;
+  if ((p_violation <= 0.0 && p_turn <= 0.0) || st.veh.empty() || !st.veh.front().witness) return;
   const Junction& J = st.road.junction;
-  const int mine = J.routes[static_cast<std::size_t>(v.route)].connector;
+  const auto route = static_cast<std::size_t>(v.route);
+  const int mine = J.routes[route].connector;
   const int theirs = J.routes[static_cast<std::size_t>(st.veh.front().route)].connector;
   if (mine < 0 || theirs < 0) return;
   const auto it = J.conflicts.find(mine);
   if (it == J.conflicts.end() || std::find(it->second.begin(), it->second.end(), theirs) == it->second.end()) return;
-  if (!st.rng.chance(st.c.priority_violation_probability)) return;
-  v.violator = true;
-  v.violation_margin = st.rng.uniform(st.c.violation_margin_min_m, st.c.violation_margin_max_m);
+  // Each kind draws only while its probability is positive, so a configuration without one draws
+  // exactly what it drew before that kind existed.
+  // A turning vehicle draws a turn across first; one that does not turn across may still violate.
+  if (p_turn > 0.0 && J.turn[route] != 0 && st.rng.chance(p_turn)) {
+    v.violator = true;
+    v.turns_across = true;
+    return;
+  }
+  if (p_violation > 0.0 && st.rng.chance(p_violation)) {
+    v.violator = true;
+    v.violation_margin = st.rng.uniform(st.c.violation_margin_min_m, st.c.violation_margin_max_m);
+  }
 }
 
 double route_limit(const Junction& junction, const Veh& v) {
@@ -73,6 +85,10 @@ bool JunctionTraffic::can_acquire(int connector, int ignoring) const {
   return true;
 }
 
+bool JunctionTraffic::keeps_speed(const Veh& v, double dist) const {
+  return v.turns_across && !v.violated && dist > v.v * v.v / (2.0 * c_.turn_across_yield_decel_mps2) + 1.0;
+}
+
 bool JunctionTraffic::conflicts_with_any(int connector, const std::vector<int>& others) const {
   const auto it = road_.junction.conflicts.find(connector);
   if (it == road_.junction.conflicts.end()) return false;
@@ -84,14 +100,23 @@ bool JunctionTraffic::conflicts_with_any(int connector, const std::vector<int>& 
 
 bool JunctionTraffic::try_violate(int self, double dist, int k) {
   Veh& v = veh_[static_cast<std::size_t>(self)];
-  if (!v.violator || v.violated || dist > c_.violation_max_distance_m) return false;
+  if (!v.violator || v.violated) return false;
+  if (!v.turns_across && dist > c_.violation_max_distance_m) return false;
   Veh& w = veh_.front();
   if (!w.witness || !w.alive || !w.holds || w.violated) return false;  // the witness yields once
   const Route& rw = road_.junction.routes[static_cast<std::size_t>(w.route)];
   const double dw = rw.stop_s - (w.s + 0.5 * w.len);
   if (dw < 0.0) return false;  // the witness is in the junction already
   const double stop_dist = w.v * w.v / (2.0 * c_.violation_witness_decel_mps2);
-  if (dw > stop_dist + v.violation_margin || dw < stop_dist + 0.5) return false;
+  if (v.turns_across) {
+    // At speed, and at its stop line about when the witness would be at its own.
+    if (!keeps_speed(v, dist) || v.v < c_.turn_across_min_speed_mps || dw < stop_dist + 0.5) return false;
+    const double t_self = dist / std::max(v.v, 0.5);
+    const double t_witness = dw / std::max(w.v, 0.5);
+    if (std::abs(t_self - t_witness) > c_.turn_across_time_window_s) return false;
+  } else if (dw > stop_dist + v.violation_margin || dw < stop_dist + 0.5) {
+    return false;
+  }
   // Nobody else may hold a conflicting connector: the violator ignores the witness (vehicle 0) only.
   const int mine = road_.junction.routes[static_cast<std::size_t>(v.route)].connector;
   if (!can_acquire(mine, 0)) return false;
@@ -102,7 +127,7 @@ bool JunctionTraffic::try_violate(int self, double dist, int k) {
   v.violated = true;
   v.idm.a = std::max(v.idm.a, c_.violation_accel_mps2);
   holders_[mine].insert(self);
-  st_.flag_conflict(v, "priority_violation", k);
+  st_.flag_conflict(v, v.turns_across ? "turn_across" : "priority_violation", k);
   if (std::getenv("UAP_GEN_DEBUG") != nullptr) {
     std::fprintf(stderr, "k %d violation by %d (dist %.1f, v %.1f): witness dw %.1f v %.1f\n", k, self, dist, v.v, dw, w.v);
   }
@@ -154,8 +179,9 @@ void JunctionTraffic::step(int k) {
       const double v0 = std::min(v.v0, route_limit(road_.junction, v));
       const Leader L = junction_leader(static_cast<int>(i));
       acc = idm_accel(v.idm, v.v, v0, L.gap, v.v - L.v, L.found);
-      if (r.connector >= 0 && !v.holds && v.s + 0.5 * v.len <= r.stop_s + 0.05) {
-        const double gap = r.stop_s - (v.s + 0.5 * v.len) - 0.5;
+      const double to_stop = r.stop_s - (v.s + 0.5 * v.len);
+      if (r.connector >= 0 && !v.holds && to_stop >= -0.05 && !keeps_speed(v, to_stop)) {
+        const double gap = to_stop - 0.5;
         acc = std::min(acc, idm_accel(v.idm, v.v, v0, gap, v.v, true));
       }
       const double sg = stop_and_go_gap(st_, v, k);

@@ -20,8 +20,9 @@ struct Where {
 Where where_on(const Route& r, double s);
 
 /// With `priority_violation_probability`, makes the new vehicle `v` a violator when its connector
-/// conflicts with the witness's (the witness is the first vehicle). Draws nothing when the
-/// probability is 0, so scenarios without conflicts are unchanged.
+/// conflicts with the witness's (the witness is the first vehicle); with `turn_across_probability`,
+/// a turning one a violator that keeps its speed and turns across. Draws nothing when the
+/// probabilities are 0, so scenarios without conflicts are unchanged.
 void draw_priority_violation(TrafficState& st, Veh& v);
 
 /// The speed limit of `v`'s route where `v` is.
@@ -44,9 +45,14 @@ class JunctionTraffic {
   [[nodiscard]] Leader junction_leader(int self) const;
   /// No vehicle but `ignoring` (-1: none) holds a connector conflicting with `connector`.
   [[nodiscard]] bool can_acquire(int connector, int ignoring = -1) const;
+  /// A turn-across violator that has not gone keeps its speed towards its stop line while it
+  /// could still stop there with `turn_across_yield_decel_mps2`.
+  [[nodiscard]] bool keeps_speed(const Veh& v, double dist) const;
   [[nodiscard]] bool conflicts_with_any(int connector, const std::vector<int>& others) const;
   /// A violator first in its lane near its stop line takes its connector when the witness, before
-  /// its own stop line on a conflicting connector, could just stop; the witness loses its hold.
+  /// its own stop line on a conflicting connector, could just stop (a turn-across violator: at
+  /// speed, when both are about as far in time from their stop lines and the witness can still
+  /// stop); the witness loses its hold.
   /// Returns whether `self` went.
   bool try_violate(int self, double dist, int k);
 };

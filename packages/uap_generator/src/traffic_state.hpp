@@ -41,6 +41,7 @@ struct Veh {
   bool violator = false;        ///< takes the junction though the witness holds a conflicting connector
   double violation_margin = 0.0;  ///< [m] drawn when it became a violator
   bool violated = false;        ///< has gone (the witness: has yielded to a violator)
+  bool turns_across = false;    ///< a violator that keeps its speed to its stop line and turns (turn_across_*)
   // parallel-road conflict: cuts into the witness's gap and brakes in [brake_from, brake_until)
   int gap_cut_brake_from = -1;
   int gap_cut_brake_until = -1;

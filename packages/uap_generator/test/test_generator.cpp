@@ -175,6 +175,58 @@ TEST(Generator, PriorityViolationsMakeTheWitnessYield) {
   EXPECT_GE(with_violation, n / 4) << "violations should be common with probability 1";
 }
 
+TEST(Generator, TurnsAcrossKeepTheirSpeedAndTheWitnessYields) {
+  // Every turning vehicle that may (probability 1) keeps its speed to its stop line and turns across
+  // the witness's path while the witness holds the junction: it is moving when it goes and turns,
+  // the witness (which knows) brakes for it and never touches it.
+  generator::GeneratorConfig c;
+  c.turn_across_probability = 1.0;
+  c.junction_goal_step_max = 170;
+  int with_turn = 0;
+  const int n = 24;
+  for (int i = 0; i < n; ++i) {
+    const auto kind = i % 2 == 0 ? generator::ScenarioKind::intersection : generator::ScenarioKind::tjunction;
+    const auto g = generator::generate_scenario(kind, 920000 + static_cast<std::uint64_t>(i), "ZAM_UAPTest-1_1_T-1", c);
+    ASSERT_LE(g.conflicts.size(), 1u) << "the witness yields once";
+    if (g.conflicts.empty()) continue;
+    ++with_turn;
+    const auto& event = g.conflicts.front();
+    EXPECT_EQ(event.behaviour, "turn_across");
+    const auto it = std::find_if(g.scenario.obstacles.begin(), g.scenario.obstacles.end(),
+                                 [&](const auto& o) { return o.id == event.obstacle_id; });
+    ASSERT_NE(it, g.scenario.obstacles.end()) << "the turning vehicle is written";
+    const auto& w = g.solution.trajectory.states;
+    const auto k = static_cast<std::size_t>(event.step);
+    ASSERT_LT(k + 20, w.size());
+    const auto at = [&](int step) { return it->state_at(step); };
+    ASSERT_TRUE(at(event.step).has_value() && at(event.step + 20).has_value());
+    // It is moving when it goes and turns: its heading changes by more than 0.5 rad within 6 s.
+    EXPECT_GE(at(event.step)->velocity, c.turn_across_min_speed_mps - 0.5) << g.scenario.benchmark_id;
+    double turned = 0.0;
+    for (int j = event.step; j < event.step + 60; ++j) {
+      if (const auto sj = at(j)) turned = std::max(turned, std::abs(core::wrap_angle(sj->orientation - at(event.step)->orientation)));
+    }
+    EXPECT_GT(turned, 0.5) << g.scenario.benchmark_id << ": it does not turn";
+    // The witness was moving and slows down for it within 3 s (by how much depends on how far
+    // ahead in time the turning vehicle is: up to turn_across_time_window_s).
+    double slowest = w[k].v;
+    for (std::size_t j = k; j < std::min(w.size(), k + 30); ++j) slowest = std::min(slowest, w[j].v);
+    EXPECT_GT(w[k].v, 2.0) << g.scenario.benchmark_id;
+    EXPECT_LT(slowest, 0.9 * w[k].v) << g.scenario.benchmark_id << ": the witness does not yield";
+    for (std::size_t j = 0; j < w.size(); ++j) {
+      const auto st = at(static_cast<int>(j));
+      if (!st) continue;
+      core::State o;
+      o.x = st->position.x();
+      o.y = st->position.y();
+      o.yaw = st->orientation;
+      EXPECT_FALSE(core::boxes_overlap(core::footprint(w[j], 4.508, 1.610), core::footprint(o, it->length(), it->width())))
+          << g.scenario.benchmark_id << ": the witness touches the turning vehicle at step " << j;
+    }
+  }
+  EXPECT_GE(with_turn, n / 4) << "turns across should be common with probability 1";
+}
+
 std::string read_file(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream s;
@@ -249,6 +301,29 @@ TEST(Generator, GapCutInsComeWithTheirProbability) {
   EXPECT_EQ(with_conflict(parallel_roads(generator::GeneratorConfig{}, 20, 940000), "gap_cut_in"), 0);
 }
 
+std::vector<generator::GeneratedScenario> junctions(const generator::GeneratorConfig& c, int n, std::uint64_t seed0) {
+  std::vector<generator::GeneratedScenario> out;
+  for (int i = 0; i < n; ++i) {
+    const auto kind = i % 2 == 0 ? generator::ScenarioKind::intersection : generator::ScenarioKind::tjunction;
+    out.push_back(generator::generate_scenario(kind, seed0 + static_cast<std::uint64_t>(i), "ZAM_UAPTest-1_1_T-1", c));
+  }
+  return out;
+}
+
+TEST(Generator, TurnsAcrossComeWithTheirProbability) {
+  generator::GeneratorConfig c;
+  c.junction_goal_step_max = 170;
+  c.turn_across_probability = 0.5;
+  const auto half = with_conflict(junctions(c, 60, 950000), "turn_across");
+  c.turn_across_probability = 1.0;
+  const auto all = with_conflict(junctions(c, 60, 950000), "turn_across");
+  EXPECT_GE(all, 15) << "with probability 1";
+  // The share of scenarios where one can happen (all / 60) times the probability, within binomial
+  // noise; a scenario with several vehicles that could turn across gets one a little more often.
+  EXPECT_NEAR(static_cast<double>(half), 0.5 * all, 3.0 * std::sqrt(0.25 * all) + 1.0) << half << " of " << all;
+  EXPECT_EQ(with_conflict(junctions(generator::GeneratorConfig{}, 20, 950000), "turn_across"), 0);
+}
+
 TEST(Generator, ViolationParametersAreInertWhileTheProbabilityIsZero) {
   // The defaults (probabilities 0) draw nothing for violations or cut-ins: their other keys change nothing.
   generator::GeneratorConfig c;
@@ -258,6 +333,8 @@ TEST(Generator, ViolationParametersAreInertWhileTheProbabilityIsZero) {
   c.gap_cut_in_gap_max_m = 30.0;
   c.gap_cut_in_brake_mps2 = 8.0;
   c.gap_cut_in_earliest_step = 5;
+  c.turn_across_time_window_s = 3.0;
+  c.turn_across_yield_decel_mps2 = 1.0;
   for (const auto kind : {generator::ScenarioKind::intersection, generator::ScenarioKind::tjunction,
                           generator::ScenarioKind::highway, generator::ScenarioKind::merge}) {
     const auto a = generator::generate_scenario(kind, 4242, "ZAM_UAPTest-1_1_T-1");
@@ -355,6 +432,10 @@ TEST(Generator, ConfigFileEqualsTheDefaults) {
   EXPECT_DOUBLE_EQ(c.violation_witness_decel_mps2, d.violation_witness_decel_mps2);
   EXPECT_DOUBLE_EQ(c.violation_margin_max_m, d.violation_margin_max_m);
   EXPECT_DOUBLE_EQ(c.gap_cut_in_probability, d.gap_cut_in_probability);
+  EXPECT_DOUBLE_EQ(c.turn_across_probability, d.turn_across_probability);
+  EXPECT_DOUBLE_EQ(c.turn_across_time_window_s, d.turn_across_time_window_s);
+  EXPECT_DOUBLE_EQ(c.turn_across_yield_decel_mps2, d.turn_across_yield_decel_mps2);
+  EXPECT_DOUBLE_EQ(c.turn_across_min_speed_mps, d.turn_across_min_speed_mps);
   EXPECT_EQ(c.gap_cut_in_earliest_step, d.gap_cut_in_earliest_step);
   EXPECT_EQ(c.gap_cut_in_latest_step, d.gap_cut_in_latest_step);
   EXPECT_DOUBLE_EQ(c.gap_cut_in_gap_min_m, d.gap_cut_in_gap_min_m);

@@ -96,6 +96,18 @@ struct GeneratorConfig {
   double violation_margin_max_m = 8.0;
   double violation_accel_mps2 = 3.0;      ///< the violator's acceleration once it goes
   double violation_max_distance_m = 12.0; ///< only from this close to its own stop line
+  // junction conflict: a turn across the witness's path without yielding (off by default;
+  // config/trials/generator_turns_across.yaml)
+  /// Chance that a turning vehicle whose connector conflicts with the witness's keeps its speed to
+  /// its stop line and turns though the witness holds the junction; the witness, which knows, yields.
+  double turn_across_probability = 0.0;
+  /// It turns when its time to its stop line is within this of the witness's, and the witness could
+  /// still stop at its own with `violation_witness_decel_mps2` [s].
+  double turn_across_time_window_s = 2.0;
+  /// It keeps its speed while it could still stop at its stop line with this deceleration; if its
+  /// moment has not come by then, it yields like everyone else [m/s^2].
+  double turn_across_yield_decel_mps2 = 3.0;
+  double turn_across_min_speed_mps = 4.0;  ///< and only at this speed or faster (a queue's slow start is no turn at speed)
   // parallel-road conflict: a cut-in into the witness's gap (off by default; config/trials/generator_cut_ins.yaml)
   /// Chance per highway / merge scenario that a vehicle beside the witness, a little ahead of it,
   /// changes into the witness's lane in front of it and brakes there; the witness follows by IDM.
