@@ -69,6 +69,7 @@ generator:
   turn_across_time_window_s: 2.0       # it turns when its time to its stop line is within this of the witness's [s]
   turn_across_yield_decel_mps2: 3.0    # it keeps its speed while it could still stop with this; then it yields after all [m/s^2]
   turn_across_min_speed_mps: 4.0       # and turns only at this speed or faster [m/s]
+  turn_across_place_probability: 0.0   # chance per junction scenario that one is placed on a conflicting approach, timed to the witness [-]
   # --- parallel-road conflict: a cut-in into the witness's gap (0 = off; see config/trials/generator_cut_ins.yaml)
   gap_cut_in_probability: 0.0     # chance per highway / merge scenario that a vehicle beside the witness cuts in ahead of it and brakes [-]
   gap_cut_in_earliest_step: 5     # it starts at the first chance from a step drawn in [earliest, latest] on: early, while [step]

@@ -133,6 +133,7 @@ std::vector<Field> fields(GeneratorConfig& c) {
       {"turn_across_time_window_s", &c.turn_across_time_window_s, nullptr},
       {"turn_across_yield_decel_mps2", &c.turn_across_yield_decel_mps2, nullptr},
       {"turn_across_min_speed_mps", &c.turn_across_min_speed_mps, nullptr},
+      {"turn_across_place_probability", &c.turn_across_place_probability, nullptr},
       {"gap_cut_in_probability", &c.gap_cut_in_probability, nullptr},
       {"gap_cut_in_earliest_step", nullptr, &c.gap_cut_in_earliest_step},
       {"gap_cut_in_latest_step", nullptr, &c.gap_cut_in_latest_step},
@@ -246,9 +247,11 @@ void check_ranges(const GeneratorConfig& c, const std::string& file) {
                              "violation_witness_decel_mps2 > 0");
   }
   if (!(c.turn_across_probability >= 0.0 && c.turn_across_probability <= 1.0) ||
+      !(c.turn_across_place_probability >= 0.0 && c.turn_across_place_probability <= 1.0) ||
       !(c.turn_across_time_window_s >= 0.0) || !(c.turn_across_yield_decel_mps2 > 0.0) || !(c.turn_across_min_speed_mps >= 0.0)) {
     throw std::runtime_error(file +
-                             ": generator: need turn_across_probability in [0, 1], turn_across_time_window_s >= 0 "
+                             ": generator: need turn_across_probability and turn_across_place_probability in [0, 1], "
+                             "turn_across_time_window_s >= 0, "
                              "turn_across_yield_decel_mps2 > 0 and turn_across_min_speed_mps >= 0");
   }
   if (!(c.gap_cut_in_probability >= 0.0 && c.gap_cut_in_probability <= 1.0)) {

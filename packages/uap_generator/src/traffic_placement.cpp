@@ -199,6 +199,56 @@ void TrafficPlacement::place_junction_traffic() {
     }
     (void)wr;
   }
+  if (c_.turn_across_place_probability > 0.0 && rng_.chance(c_.turn_across_place_probability)) place_turner();
+}
+
+void TrafficPlacement::place_turner() {
+  const auto& J = road_.junction;
+  const Veh w = veh_[0];
+  const Route& wr = J.routes[static_cast<std::size_t>(w.route)];
+  const auto conflicting = J.conflicts.find(wr.connector);
+  if (conflicting == J.conflicts.end()) return;
+  std::vector<int> routes;
+  for (std::size_t i = 0; i < J.routes.size(); ++i) {
+    const bool turns = J.turn[i] == 1 || J.turn[i] == -1;
+    const auto& cs = conflicting->second;
+    if (turns && J.arm[i] != J.arm[static_cast<std::size_t>(w.route)] &&
+        std::find(cs.begin(), cs.end(), J.routes[i].connector) != cs.end()) {
+      routes.push_back(static_cast<int>(i));
+    }
+  }
+  if (routes.empty()) return;
+  const int route = routes[static_cast<std::size_t>(rng_.integer(0, static_cast<int>(routes.size()) - 1))];
+  const Route& r = J.routes[static_cast<std::size_t>(route)];
+  const VehicleClass cls = random_car(rng_);
+  Veh v = junction_vehicle(route, 0.0, false);
+  const double v_start = v.v0 * rng_.uniform(0.85, 1.0);
+  // Back from its stop line until it needs the witness's time to get there, at its speed under the
+  // route's speed limit (which already slows it for the turn).
+  const double t_witness = (wr.stop_s - (w.s + 0.5 * w.len)) / std::max(w.v, 1.0);
+  double front = r.stop_s, t = 0.0;
+  while (t < t_witness && front > 1.0) {
+    front -= 1.0;
+    const auto m = static_cast<std::size_t>(std::clamp(front, 0.0, static_cast<double>(r.speed_limit.size() - 1)));
+    t += 1.0 / std::max(1.0, std::min(v_start, r.speed_limit[m]));
+  }
+  v.s = front - 0.5 * cls.len;
+  if (t < t_witness || v.s - 0.5 * cls.len < 1.0) return;
+  v.v = std::min(v_start, route_limit(J, v));
+  // Its approach is clear ahead of it: it takes the place of the vehicles placed there and of those
+  // too close behind it (never recorded).
+  for (Veh& o : veh_) {
+    const auto oi = static_cast<std::size_t>(o.route);
+    if (!o.witness && J.arm[oi] == J.arm[static_cast<std::size_t>(route)] && J.turn[oi] != 2 &&
+        o.s > v.s - 0.5 * (o.len + cls.len) - std::max(10.0, 1.5 * v.v)) {
+      o.alive = false;
+    }
+  }
+  const int i = st_.add_vehicle(v, cls, 0);
+  Veh& placed = veh_[static_cast<std::size_t>(i)];
+  placed.rare = Rare::none;  // a turner, nothing else
+  placed.violator = true;
+  placed.turns_across = true;
 }
 
 // ------------------------------------------------------------ witness and inflow

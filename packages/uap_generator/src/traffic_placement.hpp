@@ -35,6 +35,9 @@ class TrafficPlacement {
 
   Veh parallel_vehicle(int lane, double s, bool truck, bool witness);
   void place_cutter();
+  /// Junctions (GeneratorConfig::turn_across_place_probability): a turning vehicle on a
+  /// conflicting approach that reaches its stop line about when the witness reaches its own.
+  void place_turner();
   VehicleClass parallel_class(int lane);
   int pick_route(int arm);
   Veh junction_vehicle(int route, double s, bool witness);

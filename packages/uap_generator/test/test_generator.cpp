@@ -175,12 +175,15 @@ TEST(Generator, PriorityViolationsMakeTheWitnessYield) {
   EXPECT_GE(with_violation, n / 4) << "violations should be common with probability 1";
 }
 
-TEST(Generator, TurnsAcrossKeepTheirSpeedAndTheWitnessYields) {
-  // Every turning vehicle that may (probability 1) keeps its speed to its stop line and turns across
-  // the witness's path while the witness holds the junction: it is moving when it goes and turns,
-  // the witness (which knows) brakes for it and never touches it.
+class TurnsAcross : public ::testing::TestWithParam<bool> {};
+
+TEST_P(TurnsAcross, KeepTheirSpeedAndTheWitnessYields) {
+  // Every turning vehicle that may (probability 1), or the one placed for it (GetParam()), keeps
+  // its speed to its stop line and turns across the witness's path while the witness holds the
+  // junction: it is moving when it goes and turns, the witness (which knows) brakes for it and
+  // never touches it.
   generator::GeneratorConfig c;
-  c.turn_across_probability = 1.0;
+  (GetParam() ? c.turn_across_place_probability : c.turn_across_probability) = 1.0;
   c.junction_goal_step_max = 170;
   int with_turn = 0;
   const int n = 24;
@@ -226,6 +229,9 @@ TEST(Generator, TurnsAcrossKeepTheirSpeedAndTheWitnessYields) {
   }
   EXPECT_GE(with_turn, n / 4) << "turns across should be common with probability 1";
 }
+
+INSTANTIATE_TEST_SUITE_P(Generator, TurnsAcross, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "Placed" : "Drawn"; });
 
 std::string read_file(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -324,6 +330,17 @@ TEST(Generator, TurnsAcrossComeWithTheirProbability) {
   EXPECT_EQ(with_conflict(junctions(generator::GeneratorConfig{}, 20, 950000), "turn_across"), 0);
 }
 
+TEST(Generator, PlacedTurnsAcrossComeWithTheirProbability) {
+  generator::GeneratorConfig c;
+  c.junction_goal_step_max = 170;
+  c.turn_across_place_probability = 0.5;
+  const auto half = with_conflict(junctions(c, 60, 960000), "turn_across");
+  c.turn_across_place_probability = 1.0;
+  const auto all = with_conflict(junctions(c, 60, 960000), "turn_across");
+  EXPECT_GE(all, 30) << "placed with probability 1, most scenarios get one";
+  EXPECT_NEAR(static_cast<double>(half), 0.5 * all, 3.0 * std::sqrt(0.25 * all) + 1.0) << half << " of " << all;
+}
+
 TEST(Generator, ViolationParametersAreInertWhileTheProbabilityIsZero) {
   // The defaults (probabilities 0) draw nothing for violations or cut-ins: their other keys change nothing.
   generator::GeneratorConfig c;
@@ -335,6 +352,7 @@ TEST(Generator, ViolationParametersAreInertWhileTheProbabilityIsZero) {
   c.gap_cut_in_earliest_step = 5;
   c.turn_across_time_window_s = 3.0;
   c.turn_across_yield_decel_mps2 = 1.0;
+  c.turn_across_min_speed_mps = 1.0;
   for (const auto kind : {generator::ScenarioKind::intersection, generator::ScenarioKind::tjunction,
                           generator::ScenarioKind::highway, generator::ScenarioKind::merge}) {
     const auto a = generator::generate_scenario(kind, 4242, "ZAM_UAPTest-1_1_T-1");
@@ -436,6 +454,7 @@ TEST(Generator, ConfigFileEqualsTheDefaults) {
   EXPECT_DOUBLE_EQ(c.turn_across_time_window_s, d.turn_across_time_window_s);
   EXPECT_DOUBLE_EQ(c.turn_across_yield_decel_mps2, d.turn_across_yield_decel_mps2);
   EXPECT_DOUBLE_EQ(c.turn_across_min_speed_mps, d.turn_across_min_speed_mps);
+  EXPECT_DOUBLE_EQ(c.turn_across_place_probability, d.turn_across_place_probability);
   EXPECT_EQ(c.gap_cut_in_earliest_step, d.gap_cut_in_earliest_step);
   EXPECT_EQ(c.gap_cut_in_latest_step, d.gap_cut_in_latest_step);
   EXPECT_DOUBLE_EQ(c.gap_cut_in_gap_min_m, d.gap_cut_in_gap_min_m);
