@@ -7,6 +7,7 @@
 #include "uap_sim/oracle.hpp"
 #include "uap_generator/solution.hpp"
 
+#include <nlohmann/json.hpp>
 #include <pugixml.hpp>
 
 #include <algorithm>
@@ -25,6 +26,32 @@
 namespace uap::experiments {
 
 namespace fs = std::filesystem;
+
+std::vector<fs::path> split_scenarios(const fs::path& folder, const std::string& split) {
+  const fs::path file = folder / "split.json";
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read " + file.string() + " (not a dataset folder written by uap generate?)");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+  if (!j.is_object() || !j.contains(split) || !j[split].is_array()) {
+    throw std::runtime_error(file.string() + ": no list '" + split + "' (train, validation or test)");
+  }
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& f : j[split]) {
+    if (!f.is_string()) throw std::runtime_error(file.string() + ": '" + split + "' holds a non-string entry");
+    files.push_back(folder / f.get<std::string>());
+    if (!fs::exists(files.back(), ec)) {
+      throw std::runtime_error(file.string() + ": '" + split + "' lists " + f.get<std::string>() + ", which does not exist");
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
 
 std::vector<fs::path> list_scenarios(const fs::path& dir_or_list) {
   std::error_code ec;

@@ -59,20 +59,11 @@ std::vector<fs::path> suite_scenarios(const ExperimentSuite& s, const Experiment
   }
   std::vector<fs::path> files;
   if (!s.split.empty()) {
-    const fs::path split_file = source / "split.json";
-    std::ifstream in(split_file);
-    if (!in) throw std::runtime_error("suite " + s.name + ": cannot read " + split_file.string());
-    nlohmann::json j;
     try {
-      in >> j;
-    } catch (const std::exception& e) {
-      throw std::runtime_error(split_file.string() + ": " + e.what());
+      files = split_scenarios(source, s.split);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("suite " + s.name + ": " + e.what());
     }
-    if (!j.contains(s.split) || !j[s.split].is_array()) {
-      throw std::runtime_error(split_file.string() + ": no list '" + s.split + "'");
-    }
-    for (const auto& f : j[s.split]) files.push_back(source / f.get<std::string>());
-    std::sort(files.begin(), files.end());
   } else {
     files = list_scenarios(source);
   }

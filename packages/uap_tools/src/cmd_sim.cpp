@@ -205,6 +205,7 @@ struct EvaluateArgs {
   std::string methods_file;
   std::string solutions;
   std::string lattice;
+  std::string split;
   int planning_problem = -1;
   bool keep_duplicates = false;
   bool json = false;
@@ -224,7 +225,8 @@ int run_evaluate(const EvaluateArgs& a) {
   return run_command("evaluate", [&] {
     check_planner_type(a.planner);
     experiments::EvaluationRequest req;
-    req.scenarios = experiments::list_scenarios(a.scenarios);
+    req.scenarios = a.split.empty() ? experiments::list_scenarios(a.scenarios)
+                                    : experiments::split_scenarios(a.scenarios, a.split);
     // Every file is read once before anything runs: a bad one stops here with exit 2 and its message,
     // not as an error row after hours of the others.
     for (const auto& f : req.scenarios) (void)scenario::read_scenario(f);
@@ -484,6 +486,8 @@ void add_sim_commands(CLI::App& app, std::vector<Command>& out) {
   add_planner_option(*ev, e->planner);
   add_perception_option(*ev, e->perception);
   add_jobs_option(*ev, e->jobs);
+  ev->add_option("--split", e->split, "only this split of a generated dataset folder (train, validation or test), as its split.json lists it")
+      ->check(CLI::IsMember({"train", "validation", "test"}));
   ev->add_option("--shard", e->shard, "i/n: evaluate the i-th of n disjoint parts");
   ev->add_option("--out", e->out, "result folder (default out/evaluate)");
   add_methods_file_option(*ev, e->methods_file);

@@ -85,6 +85,38 @@ TEST_F(SimCli, EvaluateWitnessIsPerfect) {
   EXPECT_TRUE(fs::exists(out / "summary.md"));
 }
 
+TEST_F(SimCli, EvaluateSplitRunsTheFilesSplitJsonLists) {
+  const auto split = nlohmann::json::parse(read_file(gen() / "split.json"));
+  std::set<std::string> expected;
+  for (const auto& f : split["test"]) expected.insert(f.get<std::string>());
+  ASSERT_FALSE(expected.empty());
+  const fs::path out = *dir_ / "eval_split";
+  const CliRun r = run("evaluate --quiet --scenarios " + gen().string() + " --split test --method witness --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::set<std::string> ran;
+  std::istringstream csv(read_file(out / "results.csv"));
+  std::string line;
+  std::getline(csv, line);  // header
+  const std::size_t file_column = 1;  // scenario,file,...
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::istringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    ASSERT_GT(f.size(), file_column) << line;
+    ran.insert(fs::path(f[file_column]).filename().string());
+  }
+  EXPECT_EQ(ran, expected);
+  // Not a dataset folder, or no such split: exit 2 naming split.json.
+  const fs::path plain = *dir_ / "plain";
+  fs::create_directories(plain);
+  fs::copy_file(gen() / *expected.begin(), plain / *expected.begin());
+  const CliRun bad = run("evaluate --quiet --scenarios " + plain.string() + " --split test --method witness --out " + (*dir_ / "x").string());
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("split.json"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(*dir_ / "x" / "results.csv"));
+  EXPECT_NE(run("evaluate --quiet --scenarios " + gen().string() + " --split tests --method witness").status, 0);
+}
+
 // Drops the timing columns (plan_ms_mean, plan_ms_max) of results.csv.
 std::string without_timing(const std::string& csv) {
   std::stringstream in(csv), out;

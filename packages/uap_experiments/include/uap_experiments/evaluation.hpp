@@ -25,6 +25,12 @@ namespace uap::experiments {
 /// std::runtime_error.
 [[nodiscard]] std::vector<std::filesystem::path> list_scenarios(const std::filesystem::path& dir_or_list);
 
+/// The scenarios of one split ("train", "validation" or "test") of a generated dataset folder, as
+/// its `split.json` lists them, sorted by name. Throws std::runtime_error naming `split.json` and
+/// the problem (unreadable, not JSON, no such list, a listed file missing).
+[[nodiscard]] std::vector<std::filesystem::path> split_scenarios(const std::filesystem::path& folder,
+                                                                 const std::string& split);
+
 /// The i-th (1-based) of n disjoint parts: every n-th scenario starting at i-1. Throws
 /// std::invalid_argument unless 1 <= i <= n.
 [[nodiscard]] std::vector<std::filesystem::path> shard(const std::vector<std::filesystem::path>& all, int i, int n);
