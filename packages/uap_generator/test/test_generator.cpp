@@ -129,6 +129,32 @@ TEST(Generator, RareBehavioursAreFlaggedWithTheirObstacle) {
   EXPECT_GT(kinds_seen["stop_and_go"], 0);
 }
 
+std::vector<generator::GeneratedScenario> junctions(const generator::GeneratorConfig& c, int n, std::uint64_t seed0) {
+  std::vector<generator::GeneratedScenario> out;
+  for (int i = 0; i < n; ++i) {
+    const auto kind = i % 2 == 0 ? generator::ScenarioKind::intersection : generator::ScenarioKind::tjunction;
+    out.push_back(generator::generate_scenario(kind, seed0 + static_cast<std::uint64_t>(i), "ZAM_UAPTest-1_1_T-1", c));
+  }
+  return out;
+}
+
+/// The first step at which the witness's footprint overlaps obstacle `o`'s, or -1.
+int witness_touches(const generator::GeneratedScenario& g, const scenario::Obstacle& o) {
+  const auto& w = g.solution.trajectory.states;
+  for (std::size_t j = 0; j < w.size(); ++j) {
+    const auto st = o.state_at(static_cast<int>(j));
+    if (!st) continue;
+    core::State b;
+    b.x = st->position.x();
+    b.y = st->position.y();
+    b.yaw = st->orientation;
+    if (core::boxes_overlap(core::footprint(w[j], 4.508, 1.610), core::footprint(b, o.length(), o.width()))) {
+      return static_cast<int>(j);
+    }
+  }
+  return -1;
+}
+
 TEST(Generator, PriorityViolationsMakeTheWitnessYield) {
   // Every vehicle that may (probability 1) takes the junction late, while the witness holds it; the
   // witness, still able to stop, yields, and never touches the violator.
@@ -137,9 +163,7 @@ TEST(Generator, PriorityViolationsMakeTheWitnessYield) {
   c.junction_goal_step_max = 170;
   int with_violation = 0;
   const int n = 24;
-  for (int i = 0; i < n; ++i) {
-    const auto kind = i % 2 == 0 ? generator::ScenarioKind::intersection : generator::ScenarioKind::tjunction;
-    const auto g = generator::generate_scenario(kind, 910000 + static_cast<std::uint64_t>(i), "ZAM_UAPTest-1_1_T-1", c);
+  for (const auto& g : junctions(c, n, 910000)) {
     ASSERT_LE(g.conflicts.size(), 1u) << "the witness yields once";
     if (g.conflicts.empty()) continue;
     ++with_violation;
@@ -161,16 +185,7 @@ TEST(Generator, PriorityViolationsMakeTheWitnessYield) {
     ASSERT_TRUE(at(event.step).has_value() && at(event.step + 20).has_value());
     EXPECT_GT(at(event.step + 20)->velocity, at(event.step)->velocity) << g.scenario.benchmark_id;
     EXPECT_GT((at(event.step + 20)->position - at(event.step)->position).norm(), 5.0) << g.scenario.benchmark_id;
-    for (std::size_t j = 0; j < w.size(); ++j) {
-      const auto st = at(static_cast<int>(j));
-      if (!st) continue;
-      core::State o;
-      o.x = st->position.x();
-      o.y = st->position.y();
-      o.yaw = st->orientation;
-      EXPECT_FALSE(core::boxes_overlap(core::footprint(w[j], 4.508, 1.610), core::footprint(o, it->length(), it->width())))
-          << g.scenario.benchmark_id << ": the witness touches the violator at step " << j;
-    }
+    EXPECT_EQ(witness_touches(g, *it), -1) << g.scenario.benchmark_id << ": the witness touches the violator";
   }
   EXPECT_GE(with_violation, n / 4) << "violations should be common with probability 1";
 }
@@ -187,9 +202,7 @@ TEST_P(TurnsAcross, KeepTheirSpeedAndTheWitnessYields) {
   c.junction_goal_step_max = 170;
   int with_turn = 0;
   const int n = 24;
-  for (int i = 0; i < n; ++i) {
-    const auto kind = i % 2 == 0 ? generator::ScenarioKind::intersection : generator::ScenarioKind::tjunction;
-    const auto g = generator::generate_scenario(kind, 920000 + static_cast<std::uint64_t>(i), "ZAM_UAPTest-1_1_T-1", c);
+  for (const auto& g : junctions(c, n, 920000)) {
     ASSERT_LE(g.conflicts.size(), 1u) << "the witness yields once";
     if (g.conflicts.empty()) continue;
     ++with_turn;
@@ -216,16 +229,7 @@ TEST_P(TurnsAcross, KeepTheirSpeedAndTheWitnessYields) {
     for (std::size_t j = k; j < std::min(w.size(), k + 30); ++j) slowest = std::min(slowest, w[j].v);
     EXPECT_GT(w[k].v, 2.0) << g.scenario.benchmark_id;
     EXPECT_LT(slowest, 0.9 * w[k].v) << g.scenario.benchmark_id << ": the witness does not yield";
-    for (std::size_t j = 0; j < w.size(); ++j) {
-      const auto st = at(static_cast<int>(j));
-      if (!st) continue;
-      core::State o;
-      o.x = st->position.x();
-      o.y = st->position.y();
-      o.yaw = st->orientation;
-      EXPECT_FALSE(core::boxes_overlap(core::footprint(w[j], 4.508, 1.610), core::footprint(o, it->length(), it->width())))
-          << g.scenario.benchmark_id << ": the witness touches the turning vehicle at step " << j;
-    }
+    EXPECT_EQ(witness_touches(g, *it), -1) << g.scenario.benchmark_id << ": the witness touches the turning vehicle";
   }
   EXPECT_GE(with_turn, n / 4) << "turns across should be common with probability 1";
 }
@@ -305,15 +309,6 @@ TEST(Generator, GapCutInsComeWithTheirProbability) {
   // the share of scenarios where one can happen (all / 60) times the probability, within binomial noise
   EXPECT_NEAR(static_cast<double>(half), 0.5 * all, 3.0 * std::sqrt(0.25 * all) + 1.0) << half << " of " << all;
   EXPECT_EQ(with_conflict(parallel_roads(generator::GeneratorConfig{}, 20, 940000), "gap_cut_in"), 0);
-}
-
-std::vector<generator::GeneratedScenario> junctions(const generator::GeneratorConfig& c, int n, std::uint64_t seed0) {
-  std::vector<generator::GeneratedScenario> out;
-  for (int i = 0; i < n; ++i) {
-    const auto kind = i % 2 == 0 ? generator::ScenarioKind::intersection : generator::ScenarioKind::tjunction;
-    out.push_back(generator::generate_scenario(kind, seed0 + static_cast<std::uint64_t>(i), "ZAM_UAPTest-1_1_T-1", c));
-  }
-  return out;
 }
 
 TEST(Generator, TurnsAcrossComeWithTheirProbability) {
