@@ -50,17 +50,19 @@ endif()
 # not come up, it exits 77 and ctest reports the test skipped (never passed).
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
+  # Three times as long in a sanitized build, as uap_add_tests does: the test's own waits for the
+  # jobs (UAP_TIME_SCALE) and its limit below (under ASan the quick paper plan, local and on the
+  # cluster, ran past 900 s, and its shards past the 400 s the test waited for the merge).
+  set(slurm_scale 1)
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    set(slurm_scale 3)
+  endif()
   _uap_add_executable(test_slurm_cluster test/test_slurm_cluster.cpp "GTest::gtest;yaml-cpp"
-    "UAP_BINARY=\"$<TARGET_FILE:uap>\";UAP_REPO_ROOT=\"${UAP_REPO_ROOT}\"" "")
+    "UAP_BINARY=\"$<TARGET_FILE:uap>\";UAP_REPO_ROOT=\"${UAP_REPO_ROOT}\";UAP_TIME_SCALE=${slurm_scale}" "")
   add_dependencies(test_slurm_cluster uap)
   # timeout stops the test before ctest's TIMEOUT would kill ci/slurm-local itself (SIGKILL: no trap,
   # the daemons would stay); on its SIGTERM ci/slurm-local's trap stops the cluster.
-  # Three times as long in a sanitized build, as uap_add_tests does (under ASan the quick paper plan,
-  # local and on the cluster, ran past 900 s).
-  set(slurm_limit 900)
-  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
-    set(slurm_limit 2700)
-  endif()
+  math(EXPR slurm_limit "900 * ${slurm_scale}")
   math(EXPR slurm_ctest_limit "${slurm_limit} + 60")
   add_test(NAME test_slurm_cluster
     COMMAND ${UAP_REPO_ROOT}/ci/slurm-local run timeout --kill-after=10 ${slurm_limit} $<TARGET_FILE:test_slurm_cluster>)
