@@ -46,10 +46,9 @@ std::string job_id(const std::string& out, const std::string& which) {
   return std::regex_search(out, m, std::regex(which + " job ([0-9]+) ")) ? m[1].str() : "";
 }
 
-/// Waits until every job of `id` (an array: each task) is in a final state, at most `limit` (times
-/// UAP_TIME_SCALE);
-/// returns their states, space separated ("" on time out). A merge whose dependency failed stays
-/// pending with reason DependencyNeverSatisfied: reported as that.
+/// Waits until every job of `id` (an array: each task) is in a final state, at most `limit` times
+/// UAP_TIME_SCALE; returns their states, space separated ("" on time out). A merge whose
+/// dependency failed stays pending with reason DependencyNeverSatisfied: reported as that.
 std::string wait_for_job(const std::string& id, std::chrono::seconds limit) {
   static const std::regex state(R"(JobState=([A-Z_]+))");
   static const std::regex never("Reason=DependencyNeverSatisfied");
