@@ -17,17 +17,21 @@ Where where_on(const Route& r, double s) {
   return {};
 }
 
+bool connectors_conflict(const Junction& junction, int a, int b) {
+  const auto it = junction.conflicts.find(a);
+  return a >= 0 && b >= 0 && it != junction.conflicts.end() &&
+         std::find(it->second.begin(), it->second.end(), b) != it->second.end();
+}
+
 void draw_priority_violation(TrafficState& st, Veh& v) {
   const double p_violation = st.c.priority_violation_probability;
   const double p_turn = st.c.turn_across_probability;
   if ((p_violation <= 0.0 && p_turn <= 0.0) || st.veh.empty() || !st.veh.front().witness) return;
   const Junction& J = st.road.junction;
   const auto route = static_cast<std::size_t>(v.route);
-  const int mine = J.routes[route].connector;
-  const int theirs = J.routes[static_cast<std::size_t>(st.veh.front().route)].connector;
-  if (mine < 0 || theirs < 0) return;
-  const auto it = J.conflicts.find(mine);
-  if (it == J.conflicts.end() || std::find(it->second.begin(), it->second.end(), theirs) == it->second.end()) return;
+  if (!connectors_conflict(J, J.routes[route].connector, J.routes[static_cast<std::size_t>(st.veh.front().route)].connector)) {
+    return;
+  }
   // Each kind draws only while its probability is positive, so a configuration without one draws
   // exactly what it drew before that kind existed.
   // A turning vehicle draws a turn across first; one that does not turn across may still violate.
@@ -90,12 +94,7 @@ bool JunctionTraffic::keeps_speed(const Veh& v, double dist) const {
 }
 
 bool JunctionTraffic::conflicts_with_any(int connector, const std::vector<int>& others) const {
-  const auto it = road_.junction.conflicts.find(connector);
-  if (it == road_.junction.conflicts.end()) return false;
-  for (const int o : others) {
-    if (std::find(it->second.begin(), it->second.end(), o) != it->second.end()) return true;
-  }
-  return false;
+  return std::any_of(others.begin(), others.end(), [&](int o) { return connectors_conflict(road_.junction, connector, o); });
 }
 
 bool JunctionTraffic::try_violate(int self, double dist, int k) {

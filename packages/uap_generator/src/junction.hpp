@@ -19,6 +19,9 @@ struct Where {
 };
 Where where_on(const Route& r, double s);
 
+/// Do connector lanelets `a` and `b` conflict (Junction::conflicts)? False for -1 (no connector).
+[[nodiscard]] bool connectors_conflict(const Junction& junction, int a, int b);
+
 /// With `priority_violation_probability`, makes the new vehicle `v` a violator when its connector
 /// conflicts with the witness's (the witness is the first vehicle); with `turn_across_probability`,
 /// a turning one a violator that keeps its speed and turns across. Draws nothing when the

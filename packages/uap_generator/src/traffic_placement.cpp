@@ -206,14 +206,11 @@ void TrafficPlacement::place_turner() {
   const auto& J = road_.junction;
   const Veh w = veh_[0];
   const Route& wr = J.routes[static_cast<std::size_t>(w.route)];
-  const auto conflicting = J.conflicts.find(wr.connector);
-  if (conflicting == J.conflicts.end()) return;
   std::vector<int> routes;
   for (std::size_t i = 0; i < J.routes.size(); ++i) {
     const bool turns = J.turn[i] == 1 || J.turn[i] == -1;
-    const auto& cs = conflicting->second;
     if (turns && J.arm[i] != J.arm[static_cast<std::size_t>(w.route)] &&
-        std::find(cs.begin(), cs.end(), J.routes[i].connector) != cs.end()) {
+        connectors_conflict(J, wr.connector, J.routes[i].connector)) {
       routes.push_back(static_cast<int>(i));
     }
   }

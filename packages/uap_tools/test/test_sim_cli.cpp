@@ -114,6 +114,10 @@ TEST_F(SimCli, EvaluateSplitRunsTheFilesSplitJsonLists) {
   EXPECT_EQ(bad.status, 2) << bad.out;
   EXPECT_NE(bad.out.find("split.json"), std::string::npos) << bad.out;
   EXPECT_FALSE(fs::exists(*dir_ / "x" / "results.csv"));
+  std::ofstream(plain / "split.json") << R"({"train": [")" << *expected.begin() << R"("]})";
+  const CliRun no_list = run("evaluate --quiet --scenarios " + plain.string() + " --split test --method witness --out " + (*dir_ / "x").string());
+  EXPECT_EQ(no_list.status, 2) << no_list.out;
+  EXPECT_NE(no_list.out.find("no list 'test'"), std::string::npos) << no_list.out;
   EXPECT_NE(run("evaluate --quiet --scenarios " + gen().string() + " --split tests --method witness").status, 0);
 }
 

@@ -107,11 +107,11 @@ struct GeneratorConfig {
   /// It keeps its speed while it could still stop at its stop line with this deceleration; if its
   /// moment has not come by then, it yields like everyone else [m/s^2].
   double turn_across_yield_decel_mps2 = 3.0;
-  double turn_across_min_speed_mps = 4.0;
+  double turn_across_min_speed_mps = 4.0;  ///< and only at this speed or faster (a queue's slow start is no turn at speed)
   /// Chance per junction scenario that such a vehicle is placed: on an approach whose turn
   /// conflicts with the witness's connector, as far before its stop line as it drives in the
   /// witness's time to its own (it turns across whatever `turn_across_probability` is).
-  double turn_across_place_probability = 0.0;  ///< and only at this speed or faster (a queue's slow start is no turn at speed)
+  double turn_across_place_probability = 0.0;
   // parallel-road conflict: a cut-in into the witness's gap (off by default; config/trials/generator_cut_ins.yaml)
   /// Chance per highway / merge scenario that a vehicle beside the witness, a little ahead of it,
   /// changes into the witness's lane in front of it and brakes there; the witness follows by IDM.
